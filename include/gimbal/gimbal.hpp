@@ -1,0 +1,9 @@
+// gimbal: Euler angles to rotations, for millions of orientations at once.
+#pragma once
+
+#include "gimbal/convention.hpp"
+#include "gimbal/exec.hpp"
+#include "gimbal/matrix.hpp"
+#include "gimbal/reference.hpp"
+#include "gimbal/soa.hpp"
+#include "gimbal/version.hpp"

@@ -1,0 +1,32 @@
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/gimbal/version.hpp @ONLY)
+
+add_library(gimbal STATIC
+  convention.cpp
+  dispatch.cpp
+  matrix.cpp
+  parallel.cpp
+  reference.cpp
+  trig_reduce.cpp
+  validate.cpp
+  targets/scalar.cpp
+  targets/sse2.cpp
+  targets/avx2.cpp
+  targets/avx512.cpp)
+add_library(gimbal::gimbal ALIAS gimbal)
+
+# One translation unit per SIMD target, each with only its own flags (see src/targets/).
+set_source_files_properties(targets/sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
+set_source_files_properties(targets/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+# GCC 12 warns falsely (-Wmaybe-uninitialized, -Wuninitialized) inside its AVX-512 intrinsics headers
+# (the _mm512_undefined_* idiom); the same kernel code is checked by these warnings in the other TUs.
+set_source_files_properties(targets/avx512.cpp PROPERTIES COMPILE_OPTIONS
+  "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-mavx2;-mfma;-Wno-maybe-uninitialized;-Wno-uninitialized")
+
+target_include_directories(gimbal
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(gimbal PUBLIC cxx_std_20)
+# xsimd is header-only and private: consumers of the installed package do not need it.
+target_link_libraries(gimbal PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:gimbal_flags> $<BUILD_INTERFACE:xsimd>)
+set_target_properties(gimbal PROPERTIES POSITION_INDEPENDENT_CODE ON)

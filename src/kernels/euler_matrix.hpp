@@ -1,0 +1,127 @@
+// Kernel: Euler angles -> 9 planes of rotation-matrix entries, for one intrinsic sequence.
+//
+// Any of the 12 intrinsic sequences R = R_i(a) R_j(b) R_k(c) is a canonical one conjugated by the
+// permutation P that maps (x, y, z) to (i, j, k'), k' being k for Tait-Bryan and the unused axis
+// for proper Euler sequences: P R_x(t) P^T = R_i(det(P) t), so
+//   R_i(a) R_j(b) R_k(c) = P * Rcanon(e a, e b, e c) * P^T,   e = det(P) = +-1,
+// with Rcanon = Rx Ry Rz (Tait-Bryan) or Rx Ry Rx (proper Euler); see Shoemake, "Euler Angle
+// Conversion", Graphics Gems IV (1994) for the same idea. The permutation and the sign are template
+// parameters, so the compiler folds them away: one formula, 12 sequences, no branches.
+// (Extrinsic sequences are intrinsic ones with the angles swapped; the API layer does that.)
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "simd.hpp"
+#include "sincos.hpp"
+
+namespace gimbal::kernels {
+
+template <int I, int J, int K>
+struct sequence {
+  static constexpr bool proper = I == K;
+  static constexpr int third = proper ? 3 - I - J : K;  // the axis P maps z to
+  static constexpr int axis_of[3] = {I, J, third};
+  static constexpr bool odd = (J - I + 3) % 3 != 1;  // (I, J, third) is an odd permutation
+};
+
+// Computes the 9 entries (row-major) of R_i(a) R_j(b) R_k(c) for one batch.
+template <class T, class A, class Seq>
+inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
+  using B = batch<T, A>;
+  B sa, ca, sb, cb, sc, cc;
+  sincos<T, A>(a, sa, ca);
+  sincos<T, A>(b, sb, cb);
+  sincos<T, A>(c, sc, cc);
+  // A NaN or infinite angle has a NaN sine: that matrix becomes NaN as a whole, not only the
+  // entries that depend on the bad angle.
+  const B sum = sa + sb + sc;
+  const auto bad = sum != sum;
+  if constexpr (Seq::odd) {
+    sa = -sa;
+    sb = -sb;
+    sc = -sc;
+  }
+  B canon[9];
+  if constexpr (!Seq::proper) {  // Rx(a) Ry(b) Rz(c)
+    const B sa_sb = sa * sb, ca_sb = ca * sb;
+    canon[0] = cb * cc;
+    canon[1] = -(cb * sc);
+    canon[2] = sb;
+    canon[3] = fmadd(sa_sb, cc, ca * sc);
+    canon[4] = fnmadd(sa_sb, sc, ca * cc);
+    canon[5] = -(sa * cb);
+    canon[6] = fnmadd(ca_sb, cc, sa * sc);
+    canon[7] = fmadd(ca_sb, sc, sa * cc);
+    canon[8] = ca * cb;
+  } else {  // Rx(a) Ry(b) Rx(c)
+    const B sa_cb = sa * cb, ca_cb = ca * cb;
+    canon[0] = cb;
+    canon[1] = sb * sc;
+    canon[2] = sb * cc;
+    canon[3] = sa * sb;
+    canon[4] = fnmadd(sa_cb, sc, ca * cc);
+    canon[5] = -fmadd(sa_cb, cc, ca * sc);
+    canon[6] = -(ca * sb);
+    canon[7] = fmadd(ca_cb, sc, sa * cc);
+    canon[8] = fnmadd(sa, sc, ca_cb * cc);
+  }
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) m[3 * Seq::axis_of[row] + Seq::axis_of[col]] = canon[3 * row + col];
+  if (xsimd::any(bad)) [[unlikely]] {
+    const B nan(std::numeric_limits<T>::quiet_NaN());
+    for (auto& e : m) e = xsimd::select(bad, nan, e);
+  }
+}
+
+// One chunk: n orientations from a, b, c to out[0..8]. `stream`: use non-temporal stores where the
+// outputs allow (all 9 planes with the same alignment phase); the head and tail that do not fill a
+// whole aligned batch go through the same SIMD code on a padded local copy.
+template <class T, class A, class Seq>
+void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::size_t n, bool stream) noexcept {
+  using B = batch<T, A>;
+  constexpr std::size_t W = B::size;
+  constexpr std::size_t bytes = sizeof(B);
+
+  auto padded = [&](std::size_t at, std::size_t count) {
+    alignas(64) T la[W] = {}, lb[W] = {}, lc[W] = {};
+    for (std::size_t k = 0; k < count; ++k) la[k] = a[at + k], lb[k] = b[at + k], lc[k] = c[at + k];
+    B m[9];
+    compose_matrix<T, A, Seq>(B::load_aligned(la), B::load_aligned(lb), B::load_aligned(lc), m);
+    for (int e = 0; e < 9; ++e) {
+      alignas(64) T lo[W];
+      m[e].store_aligned(lo);
+      for (std::size_t k = 0; k < count; ++k) out[e][at + k] = lo[k];
+    }
+  };
+
+  std::size_t i = 0;
+  if (stream) {
+    const auto phase = reinterpret_cast<std::uintptr_t>(out[0]) % bytes;
+    for (int e = 1; e < 9; ++e)
+      if (reinterpret_cast<std::uintptr_t>(out[e]) % bytes != phase) stream = false;
+    if (phase % sizeof(T) != 0) stream = false;
+    if (stream) {
+      std::size_t head = (bytes - phase) % bytes / sizeof(T);
+      if (head > n) head = n;
+      if (head) padded(0, head);
+      i = head;
+      for (; i + W <= n; i += W) {
+        B m[9];
+        compose_matrix<T, A, Seq>(B::load_unaligned(a + i), B::load_unaligned(b + i), B::load_unaligned(c + i), m);
+        for (int e = 0; e < 9; ++e) store_stream<T, A>(out[e] + i, m[e]);
+      }
+      stream_fence();
+    }
+  }
+  for (; i + W <= n; i += W) {
+    B m[9];
+    compose_matrix<T, A, Seq>(B::load_unaligned(a + i), B::load_unaligned(b + i), B::load_unaligned(c + i), m);
+    for (int e = 0; e < 9; ++e) m[e].store_unaligned(out[e] + i);
+  }
+  if (i < n) padded(i, n - i);
+}
+
+}  // namespace gimbal::kernels

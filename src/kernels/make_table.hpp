@@ -1,0 +1,29 @@
+// Fills a kernel_table with the instantiations of every kernel for one xsimd architecture.
+// Included only by src/targets/<target>.cpp, each compiled with its target's flags.
+#pragma once
+
+#include <utility>
+
+#include "euler_matrix.hpp"
+#include "table.hpp"
+
+namespace gimbal::kernels {
+
+template <std::size_t S>
+using sequence_at = sequence<detail::sequence_axes[S][0], detail::sequence_axes[S][1], detail::sequence_axes[S][2]>;
+
+template <class A, class T>
+constexpr detail::typed_kernels<T> make_typed() {
+  detail::typed_kernels<T> k{};
+  [&]<std::size_t... S>(std::index_sequence<S...>) {
+    ((k.euler_to_matrix[S] = &euler_to_matrix<T, A, sequence_at<S>>), ...);
+  }(std::make_index_sequence<12>{});
+  return k;
+}
+
+template <class A>
+constexpr detail::kernel_table make_table(simd_target target) {
+  return {target, sizeof(batch<float, A>), make_typed<A, float>(), make_typed<A, double>()};
+}
+
+}  // namespace gimbal::kernels

@@ -1,0 +1,83 @@
+// Small layer over xsimd for the kernels: fused multiply-add that is really fused where the target
+// has it, streaming stores, integer companion types. Everything here is a template on the xsimd
+// architecture `A`, so each target translation unit gets its own copies (no ODR sharing between
+// code compiled with different flags). Included only by kernel headers, never by public headers.
+#pragma once
+
+#include <xsimd/xsimd.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include <immintrin.h>
+
+namespace gimbal::kernels {
+
+template <class T, class A>
+using batch = xsimd::batch<T, A>;
+
+template <class T>
+using int_for = std::conditional_t<std::is_same_v<T, float>, std::int32_t, std::int64_t>;
+
+template <class A>
+inline constexpr bool is_avx512 = std::is_base_of_v<xsimd::avx512f, A>;
+template <class A>
+inline constexpr bool is_avx2_fma = std::is_base_of_v<xsimd::fma3<xsimd::avx2>, A> && !is_avx512<A>;
+template <class A>
+inline constexpr bool has_native_fma = is_avx512<A> || is_avx2_fma<A>;
+
+// a * b + c. Fused on AVX2+FMA and AVX-512 (xsimd 8.1's avx512 fma is a separate mul and add);
+// on SSE2 a rounded multiply then add.
+template <class T, class A>
+inline batch<T, A> fmadd(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept {
+  if constexpr (is_avx512<A>) {
+    if constexpr (std::is_same_v<T, float>) return _mm512_fmadd_ps(a, b, c);
+    else return _mm512_fmadd_pd(a, b, c);
+  } else if constexpr (is_avx2_fma<A>) {
+    if constexpr (std::is_same_v<T, float>) return _mm256_fmadd_ps(a, b, c);
+    else return _mm256_fmadd_pd(a, b, c);
+  } else {
+    return a * b + c;
+  }
+}
+
+// c - a * b.
+template <class T, class A>
+inline batch<T, A> fnmadd(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept {
+  if constexpr (is_avx512<A>) {
+    if constexpr (std::is_same_v<T, float>) return _mm512_fnmadd_ps(a, b, c);
+    else return _mm512_fnmadd_pd(a, b, c);
+  } else if constexpr (is_avx2_fma<A>) {
+    if constexpr (std::is_same_v<T, float>) return _mm256_fnmadd_ps(a, b, c);
+    else return _mm256_fnmadd_pd(a, b, c);
+  } else {
+    return c - a * b;
+  }
+}
+
+// Bitwise select on full-width lane masks (all ones / all zeros): m ? x : y.
+template <class T, class A>
+inline batch<T, A> blend_bits(batch<T, A> m, batch<T, A> x, batch<T, A> y) noexcept {
+  return (x & m) | (y & ~m);  // not xsimd::bitwise_andnot: its operand order differs between archs
+}
+
+// Non-temporal store of a full batch to a sizeof(batch)-aligned address.
+template <class T, class A>
+inline void store_stream(T* p, batch<T, A> v) noexcept {
+  if constexpr (is_avx512<A>) {
+    if constexpr (std::is_same_v<T, float>) _mm512_stream_ps(p, v);
+    else _mm512_stream_pd(p, v);
+  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    if constexpr (std::is_same_v<T, float>) _mm256_stream_ps(p, v);
+    else _mm256_stream_pd(p, v);
+  } else {
+    if constexpr (std::is_same_v<T, float>) _mm_stream_ps(p, v);
+    else _mm_stream_pd(p, v);
+  }
+}
+
+// Makes streaming stores visible to other threads (and ordered before later normal stores).
+inline void stream_fence() noexcept { _mm_sfence(); }
+
+}  // namespace gimbal::kernels

@@ -1,0 +1,115 @@
+// Lane-independent sine and cosine of a batch, in float and double.
+//
+// Why not xsimd::sincos: it picks one range reduction for the whole batch (a lane's result depends
+// on its neighbours, and one large lane slows them all) and its scalar tail calls libm, so results
+// would change with batch width and chunking. Here every lane's result depends only on its own value:
+//  1. k = nearest integer to x * 2/pi (the magic-number trick: the low mantissa bits of
+//     x*2/pi + 1.5*2^p hold k, so the quadrant comes out with integer operations);
+//  2. r = x - k*pi/2 with a 4-part Cody-Waite split of pi/2 (the first three parts have trailing
+//     zero bits, so k*part is exact without FMA), valid while |x| <= fast_limit;
+//  3. lanes with |x| > fast_limit (rare) are reduced exactly, one by one, by reduce_half_pi
+//     (Payne-Hanek), and rejoin the batch: they cost their own reduction and nothing else;
+//  4. minimax polynomials on |r| <= pi/4 (Cephes' for float, fdlibm's kernel_sin/kernel_cos for
+//     double), then swap and negate by the quadrant's two low bits.
+// NaN and +-Inf give NaN for both. No floating-point exception is relied on.
+// Accuracy is measured by tests/test_sincos.cpp (exhaustive over all floats) and test_sincos_mpfr.
+#pragma once
+
+#include "../trig_reduce.hpp"
+#include "simd.hpp"
+
+namespace gimbal::kernels {
+
+namespace trig {
+#include "../trig_constants.inc"
+}  // namespace trig
+
+template <class T>
+struct sincos_constants;
+
+template <>
+struct sincos_constants<float> {
+  static constexpr float two_over_pi = trig::two_over_pi_f;
+  static constexpr float magic = 0x1.8p23f;  // 1.5 * 2^23: adding it rounds to an integer
+  static constexpr float fast_limit = 8192.0f;  // |k| <= 5216 < 2^13, see half_pi_f
+  static constexpr const float* half_pi = trig::half_pi_f;
+  // sin(r) = r + r^3 * (s0 + s1 z + s2 z^2), cos(r) = 1 - z/2 + z^2 (c0 + c1 z + c2 z^2), z = r^2
+  static constexpr float sin_poly[] = {-1.6666654611e-1f, 8.3321608736e-3f, -1.9515295891e-4f};
+  static constexpr float cos_poly[] = {4.166664568298827e-2f, -1.388731625493765e-3f, 2.443315711809948e-5f};
+};
+
+template <>
+struct sincos_constants<double> {
+  static constexpr double two_over_pi = trig::two_over_pi_d;
+  static constexpr double magic = 0x1.8p52;
+  static constexpr double fast_limit = 1048576.0;  // |k| <= 667544 < 2^20, see half_pi_d
+  static constexpr const double* half_pi = trig::half_pi_d;
+  static constexpr double sin_poly[] = {-1.66666666666666324348e-01, 8.33333333332248946124e-03,
+                                        -1.98412698298579493134e-04, 2.75573137070700676789e-06,
+                                        -2.50507602534068634195e-08, 1.58969099521155010221e-10};
+  static constexpr double cos_poly[] = {4.16666666666666019037e-02,  -1.38888888888741095749e-03,
+                                        2.48015872894767294178e-05,  -2.75573143513906633035e-07,
+                                        2.08757232129817482790e-09, -1.13596475577881948265e-11};
+};
+
+// Horner's scheme over a constant coefficient array, lowest degree first.
+template <class T, class A, std::size_t N>
+inline batch<T, A> horner(batch<T, A> z, const T (&coef)[N]) noexcept {
+  batch<T, A> acc(coef[N - 1]);
+  for (std::size_t i = N - 1; i-- > 0;) acc = fmadd(acc, z, batch<T, A>(coef[i]));
+  return acc;
+}
+
+// The out-of-line part of sincos: replaces r and the quadrant of every lane beyond fast_limit by
+// the exact reduction. Kept out of the hot loop.
+template <class T, class A>
+[[gnu::noinline, gnu::cold]] void reduce_large_lanes(batch<T, A> x, batch<T, A>& r,
+                                                     batch<int_for<T>, A>& quadrant) noexcept {
+  constexpr std::size_t W = batch<T, A>::size;
+  alignas(64) T xs[W], rs[W];
+  alignas(64) int_for<T> qs[W];
+  x.store_aligned(xs);
+  r.store_aligned(rs);
+  quadrant.store_aligned(qs);
+  constexpr T limit = sincos_constants<T>::fast_limit;
+  for (std::size_t i = 0; i < W; ++i) {
+    if (xs[i] > limit || xs[i] < -limit) {  // false for NaN, which the fast path already handles
+      const detail::reduced_angle red = detail::reduce_half_pi(static_cast<double>(xs[i]));
+      rs[i] = static_cast<T>(red.r);
+      qs[i] = red.quadrant;
+    }
+  }
+  r = batch<T, A>::load_aligned(rs);
+  quadrant = batch<int_for<T>, A>::load_aligned(qs);
+}
+
+template <class T, class A>
+inline void sincos(batch<T, A> x, batch<T, A>& sin_out, batch<T, A>& cos_out) noexcept {
+  using B = batch<T, A>;
+  using I = batch<int_for<T>, A>;
+  using K = sincos_constants<T>;
+  constexpr int sign_shift = static_cast<int>(sizeof(T) * 8 - 2);  // quadrant bit 1 -> sign bit
+
+  const B shifted = fmadd(x, B(K::two_over_pi), B(K::magic));
+  const B k = shifted - B(K::magic);
+  B r = fnmadd(k, B(K::half_pi[0]), x);
+  r = fnmadd(k, B(K::half_pi[1]), r);
+  r = fnmadd(k, B(K::half_pi[2]), r);
+  r = fnmadd(k, B(K::half_pi[3]), r);
+  I quadrant = xsimd::bitwise_cast<I>(shifted);
+  if (xsimd::any(xsimd::abs(x) > B(K::fast_limit))) [[unlikely]]
+    reduce_large_lanes<T, A>(x, r, quadrant);
+
+  const B z = r * r;
+  const B s = fmadd(r * z, horner<T, A>(z, K::sin_poly), r);
+  const B c = fmadd(z * z, horner<T, A>(z, K::cos_poly), fnmadd(B(T(0.5)), z, B(T(1))));
+
+  // Odd quadrants swap sine and cosine; sin is negated in quadrants 2, 3 and cos in 1, 2.
+  const B swap = xsimd::bitwise_cast<B>(I(0) - (quadrant & I(1)));
+  const B sin_sign = xsimd::bitwise_cast<B>((quadrant & I(2)) << sign_shift);
+  const B cos_sign = xsimd::bitwise_cast<B>(((quadrant + I(1)) & I(2)) << sign_shift);
+  sin_out = blend_bits(swap, c, s) ^ sin_sign;
+  cos_out = blend_bits(swap, s, c) ^ cos_sign;
+}
+
+}  // namespace gimbal::kernels

@@ -1,0 +1,55 @@
+// gimbal::euler_to_matrix: validation, the kernel for the convention, the split over threads.
+#include "gimbal/matrix.hpp"
+
+#include <utility>
+
+#include "dispatch.hpp"
+#include "parallel.hpp"
+#include "validate.hpp"
+
+namespace gimbal {
+
+namespace {
+constexpr const char* plane_names[9] = {"out[0]", "out[1]", "out[2]", "out[3]", "out[4]",
+                                        "out[5]", "out[6]", "out[7]", "out[8]"};
+}  // namespace
+
+template <real T>
+void euler_to_matrix(const convention& conv, std::span<const std::type_identity_t<T>> a,
+                     std::span<const std::type_identity_t<T>> b, std::span<const std::type_identity_t<T>> c,
+                     matrix_planes<T> out, const exec& options) {
+  constexpr const char* fn = "euler_to_matrix";
+  const std::size_t n = a.size();
+  const detail::arg inputs[3] = {{"a", a}, {"b", b}, {"c", c}};
+  for (const auto& in : inputs) {
+    detail::require_count(fn, in, n, "a");
+    detail::require_data(fn, in);
+  }
+  for (int e = 0; e < 9; ++e) {
+    const detail::arg o(plane_names[e], out[e]);
+    detail::require_count(fn, o, n, "a");
+    detail::require_data(fn, o);
+    for (const auto& in : inputs) detail::require_disjoint(fn, o, in);
+    for (int f = 0; f < e; ++f) detail::require_disjoint(fn, o, detail::arg(plane_names[f], out[f]));
+  }
+  const detail::kernel_table& table = detail::select_table(options.target);
+
+  // Extrinsic "pqr" (a, b, c) is intrinsic "RQP" (c, b, a).
+  const convention intrinsic = conv.as_intrinsic();
+  if (conv.extrinsic()) std::swap(a, c);
+  const auto kernel = table.of<T>().euler_to_matrix[detail::sequence_index(intrinsic)];
+  const bool stream = 9 * n * sizeof(T) >= detail::streaming_threshold(options);
+
+  detail::for_each_chunk(n, options, 2 * detail::chunk_elements, [&](std::size_t begin, std::size_t end) {
+    T* planes[9];
+    for (int e = 0; e < 9; ++e) planes[e] = out[e].data() + begin;
+    kernel(a.data() + begin, b.data() + begin, c.data() + begin, planes, end - begin, stream);
+  });
+}
+
+template void euler_to_matrix<float>(const convention&, std::span<const float>, std::span<const float>,
+                                     std::span<const float>, matrix_planes<float>, const exec&);
+template void euler_to_matrix<double>(const convention&, std::span<const double>, std::span<const double>,
+                                      std::span<const double>, matrix_planes<double>, const exec&);
+
+}  // namespace gimbal

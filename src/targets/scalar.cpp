@@ -1,0 +1,35 @@
+// The scalar target: every element through the double-precision reference, rounded to T. Slow and
+// simple: a baseline to compare the SIMD targets with, and a fallback when debugging them.
+#include <utility>
+
+#include "../kernels/table.hpp"
+#include "gimbal/reference.hpp"
+
+namespace gimbal::detail {
+
+namespace {
+
+template <class T, std::size_t S>
+void euler_to_matrix_scalar(const T* a, const T* b, const T* c, T* const* out, std::size_t n, bool) noexcept {
+  constexpr convention conv(static_cast<axis>(sequence_axes[S][0]), static_cast<axis>(sequence_axes[S][1]),
+                            static_cast<axis>(sequence_axes[S][2]), frame::intrinsic);
+  for (std::size_t i = 0; i < n; ++i) {
+    const reference::matrix3 m = reference::euler_to_matrix(conv, a[i], b[i], c[i]);
+    for (int e = 0; e < 9; ++e) out[e][i] = static_cast<T>(m[e]);
+  }
+}
+
+template <class T>
+constexpr typed_kernels<T> make_typed() {
+  typed_kernels<T> k{};
+  [&]<std::size_t... S>(std::index_sequence<S...>) {
+    ((k.euler_to_matrix[S] = &euler_to_matrix_scalar<T, S>), ...);
+  }(std::make_index_sequence<12>{});
+  return k;
+}
+
+}  // namespace
+
+extern const kernel_table scalar_table = {simd_target::scalar, sizeof(double), make_typed<float>(), make_typed<double>()};
+
+}  // namespace gimbal::detail
