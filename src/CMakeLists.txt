@@ -6,6 +6,7 @@ add_library(gimbal STATIC
   matrix.cpp
   parallel.cpp
   reference.cpp
+  trig.cpp
   trig_reduce.cpp
   validate.cpp
   targets/scalar.cpp
@@ -27,6 +28,10 @@ target_include_directories(gimbal
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(gimbal PUBLIC cxx_std_20)
-# xsimd is header-only and private: consumers of the installed package do not need it.
-target_link_libraries(gimbal PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:gimbal_flags> $<BUILD_INTERFACE:xsimd>)
+# xsimd is header-only and private: consumers (and the installed package) never see it. Only its
+# include directory is used: Debian's xsimd target also drags in a link to xtl, which gimbal does
+# not use.
+get_target_property(GIMBAL_XSIMD_INCLUDE xsimd INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(gimbal SYSTEM PRIVATE ${GIMBAL_XSIMD_INCLUDE})
+target_link_libraries(gimbal PUBLIC TBB::tbb PRIVATE $<BUILD_INTERFACE:gimbal_flags>)
 set_target_properties(gimbal PROPERTIES POSITION_INDEPENDENT_CODE ON)

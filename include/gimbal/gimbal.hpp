@@ -6,4 +6,5 @@
 #include "gimbal/matrix.hpp"
 #include "gimbal/reference.hpp"
 #include "gimbal/soa.hpp"
+#include "gimbal/trig.hpp"
 #include "gimbal/version.hpp"

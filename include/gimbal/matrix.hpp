@@ -1,7 +1,6 @@
 // Euler angles -> rotation matrices, for whole batches.
 #pragma once
 
-#include <concepts>
 #include <span>
 #include <type_traits>
 
@@ -10,9 +9,6 @@
 #include "gimbal/soa.hpp"
 
 namespace gimbal {
-
-template <class T>
-concept real = std::same_as<T, float> || std::same_as<T, double>;
 
 // Builds R for every i: out[3*row+col][i] = R(conv, a[i], b[i], c[i])(row, col).
 //

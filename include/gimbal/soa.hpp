@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <new>
 #include <span>
@@ -12,6 +13,10 @@
 #include <utility>
 
 namespace gimbal {
+
+// The element types of every batch call.
+template <class T>
+concept real = std::same_as<T, float> || std::same_as<T, double>;
 
 template <class T>
 using matrix_planes = std::array<std::span<T>, 9>;

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "euler_matrix.hpp"
+#include "sincos_array.hpp"
 #include "table.hpp"
 
 namespace gimbal::kernels {
@@ -18,6 +19,7 @@ constexpr detail::typed_kernels<T> make_typed() {
   [&]<std::size_t... S>(std::index_sequence<S...>) {
     ((k.euler_to_matrix[S] = &euler_to_matrix<T, A, sequence_at<S>>), ...);
   }(std::make_index_sequence<12>{});
+  k.sincos = &sincos_array<T, A>;
   return k;
 }
 

@@ -18,9 +18,14 @@ template <class T>
 using euler_matrix_fn = void (*)(const T* a, const T* b, const T* c, T* const* out, std::size_t n,
                                  bool stream) noexcept;
 
+// One chunk of sincos: sin_out[i], cos_out[i] of x[i].
+template <class T>
+using sincos_fn = void (*)(const T* x, T* sin_out, T* cos_out, std::size_t n) noexcept;
+
 template <class T>
 struct typed_kernels {
   euler_matrix_fn<T> euler_to_matrix[12];
+  sincos_fn<T> sincos;
 };
 
 struct kernel_table {

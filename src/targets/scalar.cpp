@@ -1,5 +1,6 @@
 // The scalar target: every element through the double-precision reference, rounded to T. Slow and
 // simple: a baseline to compare the SIMD targets with, and a fallback when debugging them.
+#include <cmath>
 #include <utility>
 
 #include "../kernels/table.hpp"
@@ -20,11 +21,20 @@ void euler_to_matrix_scalar(const T* a, const T* b, const T* c, T* const* out, s
 }
 
 template <class T>
+void sincos_scalar(const T* x, T* sin_out, T* cos_out, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    sin_out[i] = static_cast<T>(std::sin(static_cast<double>(x[i])));
+    cos_out[i] = static_cast<T>(std::cos(static_cast<double>(x[i])));
+  }
+}
+
+template <class T>
 constexpr typed_kernels<T> make_typed() {
   typed_kernels<T> k{};
   [&]<std::size_t... S>(std::index_sequence<S...>) {
     ((k.euler_to_matrix[S] = &euler_to_matrix_scalar<T, S>), ...);
   }(std::make_index_sequence<12>{});
+  k.sincos = &sincos_scalar<T>;
   return k;
 }
 
