@@ -165,11 +165,23 @@ void set_stream_threshold_bytes(std::size_t bytes) noexcept {
 
 namespace detail {
 
-const kernel_table& select_table(simd_target requested) {
-  if (requested == simd_target::automatic) return active_table();
-  if (!target_supported(requested)) throw_unsupported("gimbal::exec::target", requested);
-  return table_of(requested);
+namespace {
+thread_local simd_target last_selected = simd_target::scalar;
 }
+
+const kernel_table& select_table(simd_target requested) {
+  const kernel_table* table;
+  if (requested == simd_target::automatic) {
+    table = &active_table();
+  } else {
+    if (!target_supported(requested)) throw_unsupported("gimbal::exec::target", requested);
+    table = &table_of(requested);
+  }
+  last_selected = table->target;
+  return *table;
+}
+
+simd_target last_selected_target() noexcept { return last_selected; }
 
 int sequence_index(const convention& conv) noexcept {
   const auto ax = conv.axes();

@@ -11,6 +11,10 @@ namespace gimbal::detail {
 // it; throws std::invalid_argument otherwise (and for a bad GIMBAL_TARGET).
 const kernel_table& select_table(simd_target requested);
 
+// The target of the last table select_table returned on this thread (scalar before any): lets tests
+// check that a forced target is the one that ran.
+simd_target last_selected_target() noexcept;
+
 // Index of an intrinsic convention in sequence_axes.
 int sequence_index(const convention& intrinsic_conv) noexcept;
 

@@ -11,7 +11,9 @@
 //     (Payne-Hanek), and rejoin the batch: they cost their own reduction and nothing else;
 //  4. minimax polynomials on |r| <= pi/4 (Cephes' for float, fdlibm's kernel_sin/kernel_cos for
 //     double), then swap and negate by the quadrant's two low bits.
-// NaN and +-Inf give NaN for both. No floating-point exception is relied on.
+// NaN and +-Inf give NaN for both. No floating-point exception is relied on, and none but inexact
+// (and underflow, for tiny results) is raised: large lanes, Inf included, never reach the fast
+// path's arithmetic (they are zeroed there and replaced by their exact reduction).
 // Accuracy is measured by tests/test_sincos.cpp (exhaustive over all floats) and test_sincos_mpfr.
 #pragma once
 
@@ -90,14 +92,18 @@ inline void sincos(batch<T, A> x, batch<T, A>& sin_out, batch<T, A>& cos_out) no
   using K = sincos_constants<T>;
   constexpr int sign_shift = static_cast<int>(sizeof(T) * 8 - 2);  // quadrant bit 1 -> sign bit
 
-  const B shifted = fmadd(x, B(K::two_over_pi), B(K::magic));
+  const auto large = xsimd::abs(x) > B(K::fast_limit);
+  const bool any_large = xsimd::any(large);
+  // Infinite lanes become NaN before any arithmetic, so that Inf - Inf never raises FE_INVALID.
+  const B xr = any_large ? xsimd::select(large, B(T(0)), x) : x;
+  const B shifted = fmadd(xr, B(K::two_over_pi), B(K::magic));
   const B k = shifted - B(K::magic);
-  B r = fnmadd(k, B(K::half_pi[0]), x);
+  B r = fnmadd(k, B(K::half_pi[0]), xr);
   r = fnmadd(k, B(K::half_pi[1]), r);
   r = fnmadd(k, B(K::half_pi[2]), r);
   r = fnmadd(k, B(K::half_pi[3]), r);
   I quadrant = xsimd::bitwise_cast<I>(shifted);
-  if (xsimd::any(xsimd::abs(x) > B(K::fast_limit))) [[unlikely]]
+  if (any_large) [[unlikely]]
     reduce_large_lanes<T, A>(x, r, quadrant);
 
   const B z = r * r;
