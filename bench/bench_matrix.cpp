@@ -1,0 +1,109 @@
+// euler_to_matrix: gimbal's kernel on every supported target, against the scalar reference, a naive
+// std::sin/std::cos loop, Eigen, GLM and the memcpy of the same bytes, all yaw-pitch-roll ("ZYX").
+//
+// Names: matrix/TYPE/IMPL/threads:T/N:N with IMPL one of
+//   avx512 avx2 sse2 scalar   gimbal::euler_to_matrix(yaw_pitch_roll, ..., exec{threads, target})
+//   reference                 gimbal::reference::euler_to_matrix per element (double), stored as TYPE
+//   naive eigen glm           the peers (peers.hpp), split over the same threads
+//   memcpy                    the roofline: 48 B (float) / 96 B (double) of traffic per orientation
+// Traffic per orientation: 3 angles read + 9 entries written = 12 * sizeof(T) bytes.
+#include <string>
+
+#include "common.hpp"
+#include "peers.hpp"
+
+namespace gimbal_bench {
+
+namespace {
+
+constexpr std::string_view family = "matrix";
+
+template <class T>
+constexpr std::size_t bytes_per_orientation = 12 * sizeof(T);
+
+// Float entries are within 1e-6 of the reference (the kernel's contract); the peers' float
+// arithmetic is a little worse, so the check allows 1e-5: it catches a wrong formula, not ulps.
+template <class T>
+constexpr double tolerance = sizeof(T) == 4 ? 1e-5 : 1e-13;
+
+// The common body: angles and output allocated (outside the timing), one warm-up call checked
+// against the reference, then the timed loop.
+template <class T, class Call>
+void run_matrix(benchmark::State& state, std::size_t n, const Call& call) {
+  const auto angles = make_angles<T>(n);
+  auto out = make_output<T, 9>(n);
+  const gimbal::matrix_planes<T> planes = out.planes();
+  call(angles, planes);
+  if (const double error = max_error_vs_reference(gimbal::yaw_pitch_roll, angles, out); !(error <= tolerance<T>)) {
+    state.SkipWithError(("differs from the reference by " + std::to_string(error)).c_str());
+    return;
+  }
+  for (auto _ : state) {
+    call(angles, planes);
+    benchmark::DoNotOptimize(planes[0].data());
+    benchmark::ClobberMemory();
+  }
+  set_rates(state, n, bytes_per_orientation<T>);
+}
+
+template <class T>
+void register_type(std::size_t threads, std::size_t n, bool peers) {
+  const char* type = type_name<T>();
+  using angles_t = gimbal::vec3_buffer<T>;
+  using planes_t = gimbal::matrix_planes<T>;
+
+  for (gimbal::simd_target target : supported_targets()) {
+    const gimbal::exec options = exec_for(threads, target);
+    add(family, type, gimbal::target_name(target), threads, n, [=](benchmark::State& state) {
+      run_matrix<T>(state, n, [&](const angles_t& angles, const planes_t& planes) {
+        gimbal::euler_to_matrix<T>(gimbal::yaw_pitch_roll, angles[0], angles[1], angles[2], planes, options);
+      });
+    });
+  }
+
+  add(family, type, "reference", threads, n, [=](benchmark::State& state) {
+    run_matrix<T>(state, n, [&](const angles_t& angles, const planes_t& planes) {
+      run_split(threads, n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          const auto m = gimbal::reference::euler_to_matrix(gimbal::yaw_pitch_roll, angles[0][i], angles[1][i],
+                                                            angles[2][i]);
+          for (std::size_t e = 0; e < 9; ++e) planes[e][i] = static_cast<T>(m[e]);
+        }
+      });
+    });
+  });
+
+  if (peers) {
+    using peer_fn = void (*)(const T*, const T*, const T*, T* const[9], std::size_t, std::size_t);
+    const std::pair<const char*, peer_fn> list[] = {
+        {"naive", &peers::naive_ypr}, {"eigen", &peers::eigen_ypr}, {"glm", &peers::glm_ypr}};
+    for (const auto& [impl, fn] : list) {
+      add(family, type, impl, threads, n, [=, fn = fn](benchmark::State& state) {
+        run_matrix<T>(state, n, [&](const angles_t& angles, const planes_t& planes) {
+          T* out[9];
+          for (std::size_t e = 0; e < 9; ++e) out[e] = planes[e].data();
+          run_split(threads, n, [&](std::size_t begin, std::size_t end) {
+            fn(angles[0].data(), angles[1].data(), angles[2].data(), out, begin, end);
+          });
+        });
+      });
+    }
+  }
+
+  register_memcpy(family, type, bytes_per_orientation<T>, threads, n);
+}
+
+void register_matrix() {
+  const bool peers = peers_supported();
+  for (std::size_t n : sizes({1000, 10000, 32768, 100000, 1000000, 10000000}, {1000, 32768, 10000000}))
+    for (std::size_t threads : thread_counts()) {
+      register_type<float>(threads, n, peers);
+      register_type<double>(threads, n, peers);
+    }
+}
+
+}  // namespace
+
+GIMBAL_BENCH_REGISTER(register_matrix);
+
+}  // namespace gimbal_bench

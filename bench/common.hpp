@@ -1,0 +1,214 @@
+// Shared helpers for gimbal's benchmarks (one binary, gimbal_bench; main() is in common.cpp).
+//
+// How a bench_<family>.cpp uses them (bench_matrix.cpp is the worked example):
+//
+//   static void register_points() {                       // called by main(), after flag parsing
+//     for (std::size_t n : gimbal_bench::sizes({1000, 1000000, 10000000}, {1000000, 10000000}))
+//       for (std::size_t threads : gimbal_bench::thread_counts()) {
+//         gimbal_bench::add("points_packed", "float", "eigen", threads, n, [=](benchmark::State& s) { ... });
+//         gimbal_bench::register_memcpy("points_packed", "float", 24, threads, n);
+//       }
+//   }
+//   GIMBAL_BENCH_REGISTER(register_points);
+//
+// Naming. Every benchmark is "FAMILY/TYPE/IMPL/threads:T/N:N" (see name()); tools/report/report.py
+// groups rows by FAMILY/TYPE/threads/N and computes the ratios of each IMPL against the impls named
+// "memcpy", "naive", "reference", "eigen", "glm" (and anything else in the same group), so a new
+// family only has to follow the naming. gimbal's own impls are named after the target
+// ("avx512", "avx2", "sse2", "scalar"); the active (automatic) target is in the JSON context.
+//
+// Rates. set_rates() reports items/s and bytes/s, bytes counted as memory traffic, read + write,
+// per item: euler_to_matrix is 48 B per orientation in float (3 angles in, 9 entries out), 96 B in
+// double; a packed point rotation 24 B (float). The memcpy roofline of the same traffic copies half
+// of it (reads B/2, writes B/2 per item), so "kernel items/s / memcpy items/s" is the fraction of
+// memory speed reached.
+//
+// Threads. thread_counts() is {1, all cores}. For gimbal's calls use exec_for(): "all cores" is
+// exec{.threads = 0}, the default users get. Peers and the memcpy roofline are split with
+// run_split() over the same number of TBB threads.
+//
+// Timing. All benchmarks use real (wall-clock) time, since work runs on TBB worker threads. Each
+// body should call the measured function once before the timed loop (arenas, page faults, lazy
+// dispatch), then per iteration call it, then benchmark::DoNotOptimize on an output pointer and
+// benchmark::ClobberMemory() so the stores must happen.
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <initializer_list>
+#include <numbers>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include "gimbal/gimbal.hpp"
+
+namespace gimbal_bench {
+
+// ---- registration and run configuration -------------------------------------------------------
+
+// Adds a function that registers benchmarks; main() calls each after parsing flags. Use through
+// GIMBAL_BENCH_REGISTER(fn) at namespace scope in a bench_*.cpp.
+int add_registration(void (*fn)());
+#define GIMBAL_BENCH_REGISTER(fn) [[maybe_unused]] static const int gimbal_bench_registered_##fn = ::gimbal_bench::add_registration(&fn)
+
+// True when run with --gimbal_quick (tools/bench-report --quick): fewer sizes.
+bool quick();
+
+// `full`, or `quick_sizes` under --gimbal_quick. --gimbal_sizes=1000,32768 overrides both.
+std::vector<std::size_t> sizes(std::initializer_list<std::size_t> full, std::initializer_list<std::size_t> quick_sizes);
+
+// All cores (TBB's default concurrency) and the thread counts to benchmark: {1, all_cores()}
+// (just {1} on one core).
+std::size_t all_cores();
+std::vector<std::size_t> thread_counts();
+
+// gimbal's targets that are compiled in and that this CPU runs, best last.
+std::vector<gimbal::simd_target> supported_targets();
+
+// Whether the peer code (peers_*.cpp, built with GIMBAL_BENCH_PEER_ARCH) can run on this CPU.
+// When false, do not register peer benchmarks (main() says so on stderr and in the JSON context).
+bool peers_supported();
+
+// "FAMILY/TYPE/IMPL/threads:T/N:N".
+std::string name(std::string_view family, std::string_view type, std::string_view impl, std::size_t threads,
+                 std::size_t n);
+
+// Registers `body` under name(...), with real time; returns it for further settings.
+benchmark::internal::Benchmark* add(std::string_view family, std::string_view type, std::string_view impl,
+                                    std::size_t threads, std::size_t n, std::function<void(benchmark::State&)> body);
+
+template <class T>
+constexpr const char* type_name() noexcept {
+  return sizeof(T) == 4 ? "float" : "double";
+}
+
+// exec for a gimbal call on `threads` threads (all_cores() -> 0, the default) and a target.
+gimbal::exec exec_for(std::size_t threads, gimbal::simd_target target = gimbal::simd_target::automatic);
+
+// ---- counters ---------------------------------------------------------------------------------
+
+// items/s = items_per_iteration per iteration; bytes/s = items * bytes_per_item (traffic, read +
+// write). Also sets the counters "N" and "bytes_per_item" so the JSON states what was counted.
+void set_rates(benchmark::State& state, std::size_t items_per_iteration, std::size_t bytes_per_item);
+
+// ---- data -------------------------------------------------------------------------------------
+
+// Deterministic uniform numbers in [lo, hi) from splitmix64(seed): the same on every machine and
+// standard library. Runs serially; fine up to 10^8 elements.
+void fill_uniform(std::span<float> out, double lo, double hi, std::uint64_t seed);
+void fill_uniform(std::span<double> out, double lo, double hi, std::uint64_t seed);
+
+// Yaw in [-pi, pi), pitch in [-pi/2, pi/2), roll in [-pi, pi): the ordinary angles of real data.
+// planes 0, 1, 2 = a, b, c of yaw_pitch_roll.
+template <class T>
+gimbal::vec3_buffer<T> make_angles(std::size_t n, std::uint64_t seed = 1) {
+  gimbal::vec3_buffer<T> angles(n);
+  constexpr double pi = std::numbers::pi;
+  fill_uniform(angles[0], -pi, pi, seed);
+  fill_uniform(angles[1], -pi / 2, pi / 2, seed + 1);
+  fill_uniform(angles[2], -pi, pi, seed + 2);
+  return angles;
+}
+
+// Points with coordinates in [-extent, extent), SoA planes x, y, z.
+template <class T>
+gimbal::vec3_buffer<T> make_points(std::size_t n, double extent = 100.0, std::uint64_t seed = 11) {
+  gimbal::vec3_buffer<T> points(n);
+  for (std::size_t p = 0; p < 3; ++p) fill_uniform(points[p], -extent, extent, seed + p);
+  return points;
+}
+
+// An aligned flat array of `count` elements, uniform in [-extent, extent): e.g. packed xyz points
+// (count = 3 n) or interleaved vertices (viewed through std::as_writable_bytes).
+template <class T>
+gimbal::soa_buffer<T, 1> make_array(std::size_t count, double extent = 100.0, std::uint64_t seed = 21) {
+  gimbal::soa_buffer<T, 1> array(count);
+  fill_uniform(array[0], -extent, extent, seed);
+  return array;
+}
+
+// An output buffer, zero-filled so that its pages are mapped before timing starts.
+template <class T, std::size_t Planes>
+gimbal::soa_buffer<T, Planes> make_output(std::size_t n) {
+  gimbal::soa_buffer<T, Planes> out(n);
+  for (std::size_t p = 0; p < Planes; ++p)
+    if (n != 0) std::memset(out[p].data(), 0, n * sizeof(T));
+  return out;
+}
+
+// ---- threads ----------------------------------------------------------------------------------
+
+// A TBB arena of `threads` threads, made once per count and kept.
+tbb::task_arena& arena(std::size_t threads);
+
+// body(begin, end) over [0, n) split into `threads` contiguous, nearly equal pieces (boundaries on
+// multiples of 64 elements, so on cache lines for 64-byte aligned data), one per thread (static
+// partitioner). threads <= 1: body(0, n) on the calling thread.
+template <class Body>
+void run_split(std::size_t threads, std::size_t n, const Body& body) {
+  if (threads <= 1 || n < 64 * threads) {
+    body(std::size_t{0}, n);
+    return;
+  }
+  const std::size_t lines = (n + 63) / 64;
+  arena(threads).execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, threads, 1),
+        [&](const tbb::blocked_range<std::size_t>& pieces) {
+          for (std::size_t p = pieces.begin(); p != pieces.end(); ++p) {
+            const std::size_t begin = std::min(n, lines * p / threads * 64);
+            const std::size_t end = std::min(n, lines * (p + 1) / threads * 64);
+            if (begin < end) body(begin, end);
+          }
+        },
+        tbb::static_partitioner());
+  });
+}
+
+// ---- the roofline -----------------------------------------------------------------------------
+
+// Benchmark body: memcpy of `items * bytes_per_item / 2` bytes (so `bytes_per_item` of traffic
+// per item, read + write), split with run_split over `threads` threads, each copying one contiguous
+// piece (large copies let glibc use its non-temporal path, as the kernels stream). Rates as
+// set_rates(state, items, bytes_per_item), so items/s compare directly with the kernel's.
+void memcpy_roofline(benchmark::State& state, std::size_t items, std::size_t bytes_per_item, std::size_t threads);
+
+// Registers memcpy_roofline as FAMILY/TYPE/memcpy/threads:T/N:N.
+void register_memcpy(std::string_view family, std::string_view type, std::size_t bytes_per_item,
+                     std::size_t threads, std::size_t n);
+
+// ---- checks -----------------------------------------------------------------------------------
+
+// Largest |out - reference| over up to `samples` matrices spread over the batch, against
+// gimbal::reference::euler_to_matrix(conv, a[i], b[i], c[i]). Benchmarks call it after their
+// warm-up call and skip with an error if a peer disagrees (so every row computes the same thing).
+template <class T>
+double max_error_vs_reference(const gimbal::convention& conv, const gimbal::vec3_buffer<T>& angles,
+                              const gimbal::matrix_buffer<T>& out, std::size_t samples = 257) {
+  const std::size_t n = angles.size();
+  double worst = 0;
+  if (n == 0) return worst;
+  for (std::size_t s = 0; s < samples; ++s) {
+    const std::size_t i = s * (n - 1) / (samples > 1 ? samples - 1 : 1);
+    const auto r = gimbal::reference::euler_to_matrix(conv, angles[0][i], angles[1][i], angles[2][i]);
+    for (std::size_t e = 0; e < 9; ++e) {
+      const double d = static_cast<double>(out[e][i]) - r[e];
+      worst = std::max(worst, d < 0 ? -d : d);
+    }
+  }
+  return worst;
+}
+
+}  // namespace gimbal_bench
