@@ -116,9 +116,11 @@ std::string name(std::string_view family, std::string_view type, std::string_vie
 benchmark::internal::Benchmark* add(std::string_view family, std::string_view type, std::string_view impl,
                                     std::size_t threads, std::size_t n, std::function<void(benchmark::State&)> body) {
   const std::string full = name(family, type, impl, threads, n);
-  return benchmark::RegisterBenchmark(full.c_str(), [body = std::move(body)](benchmark::State& s) { body(s); })
-      ->UseRealTime()
-      ->Unit(benchmark::kMicrosecond);
+  auto* b = benchmark::RegisterBenchmark(full.c_str(), [body = std::move(body)](benchmark::State& s) { body(s); });
+  // One thread: the calling thread's CPU time, which other processes on a shared machine do not
+  // inflate. More: wall-clock time, since the work runs on TBB workers.
+  if (threads != 1) b->UseRealTime();
+  return b->Unit(benchmark::kMicrosecond);
 }
 
 gimbal::exec exec_for(std::size_t threads, gimbal::simd_target target) {

@@ -27,7 +27,9 @@
 // exec{.threads = 0}, the default users get. Peers and the memcpy roofline are split with
 // run_split() over the same number of TBB threads.
 //
-// Timing. All benchmarks use real (wall-clock) time, since work runs on TBB worker threads. Each
+// Timing. add() measures one-thread benchmarks in the calling thread's CPU time (everything runs on
+// it, and other processes' load does not inflate it) and multi-threaded ones in real (wall-clock)
+// time, since the work runs on TBB workers (their names end in "/real_time"). Each
 // body should call the measured function once before the timed loop (arenas, page faults, lazy
 // dispatch), then per iteration call it, then benchmark::DoNotOptimize on an output pointer and
 // benchmark::ClobberMemory() so the stores must happen.
@@ -85,7 +87,7 @@ bool peers_supported();
 std::string name(std::string_view family, std::string_view type, std::string_view impl, std::size_t threads,
                  std::size_t n);
 
-// Registers `body` under name(...), with real time; returns it for further settings.
+// Registers `body` under name(...), timed as said above; returns it for further settings.
 benchmark::internal::Benchmark* add(std::string_view family, std::string_view type, std::string_view impl,
                                     std::size_t threads, std::size_t n, std::function<void(benchmark::State&)> body);
 
