@@ -69,5 +69,13 @@ print("inline constexpr float half_pi_f[4] = {%s};" % ", ".join(c_float(v, "f") 
 d = split(HALF_PI, 33, 3, 53)
 print("// pi/2 = d0 + d1 + d2 + d3: d0..d2 have 33 significant bits (k*di exact for |k| < 2^20), d3 is rounded to double.")
 print("inline constexpr double half_pi_d[4] = {%s};" % ", ".join(c_float(v, "") for v in d))
+# With a fused multiply-add, x - k*p0 is exact for p0 = pi/2 rounded to the type (both are multiples
+# of ulp(p0) and the difference is below 1), so three full-precision parts suffice.
+f3 = split(HALF_PI, 24, 2, 24)
+print("// pi/2 = g0 + g1 + g2, each rounded to float: the split for targets with a fused multiply-add.")
+print("inline constexpr float half_pi_fma_f[3] = {%s};" % ", ".join(c_float(v, "f") for v in f3))
+d3 = split(HALF_PI, 53, 2, 53)
+print("// pi/2 = e0 + e1 + e2, each rounded to double: the split for targets with a fused multiply-add.")
+print("inline constexpr double half_pi_fma_d[3] = {%s};" % ", ".join(c_float(v, "") for v in d3))
 print("inline constexpr double two_over_pi_d = %s;" % c_float(round_to_bits(1 / HALF_PI, 53), ""))
 print("inline constexpr float two_over_pi_f = %s;" % c_float(round_to_bits(1 / HALF_PI, 24), "f"))

@@ -27,32 +27,23 @@ struct sequence {
   static constexpr bool odd = (J - I + 3) % 3 != 1;  // (I, J, third) is an odd permutation
 };
 
-// Computes the 9 entries (row-major) of R_i(a) R_j(b) R_k(c) for one batch.
+// The product from the six sines and cosines (sines already signed by the permutation's parity),
+// scattered to the sequence's entries.
 template <class T, class A, class Seq>
-inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
+inline void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, batch<T, A> cb, batch<T, A> sc,
+                               batch<T, A> cc, batch<T, A> (&m)[9]) noexcept {
   using B = batch<T, A>;
-  B sa, ca, sb, cb, sc, cc;
-  sincos<T, A>(a, sa, ca);
-  sincos<T, A>(b, sb, cb);
-  sincos<T, A>(c, sc, cc);
-  // A NaN or infinite angle has a NaN sine: that matrix becomes NaN as a whole, not only the
-  // entries that depend on the bad angle.
-  const B sum = sa + sb + sc;
-  const auto bad = sum != sum;
-  if constexpr (Seq::odd) {
-    sa = -sa;
-    sb = -sb;
-    sc = -sc;
-  }
+  const B zero(T(0));
   B canon[9];
+  // -(x * y) is written fnmadd(x, y, 0): one instruction instead of a multiply and a sign flip.
   if constexpr (!Seq::proper) {  // Rx(a) Ry(b) Rz(c)
     const B sa_sb = sa * sb, ca_sb = ca * sb;
     canon[0] = cb * cc;
-    canon[1] = -(cb * sc);
+    canon[1] = fnmadd(cb, sc, zero);
     canon[2] = sb;
     canon[3] = fmadd(sa_sb, cc, ca * sc);
     canon[4] = fnmadd(sa_sb, sc, ca * cc);
-    canon[5] = -(sa * cb);
+    canon[5] = fnmadd(sa, cb, zero);
     canon[6] = fnmadd(ca_sb, cc, sa * sc);
     canon[7] = fmadd(ca_sb, sc, sa * cc);
     canon[8] = ca * cb;
@@ -63,17 +54,57 @@ inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T,
     canon[2] = sb * cc;
     canon[3] = sa * sb;
     canon[4] = fnmadd(sa_cb, sc, ca * cc);
-    canon[5] = -fmadd(sa_cb, cc, ca * sc);
-    canon[6] = -(ca * sb);
+    canon[5] = fnmadd(sa_cb, cc, fnmadd(ca, sc, zero));
+    canon[6] = fnmadd(ca, sb, zero);
     canon[7] = fmadd(ca_cb, sc, sa * cc);
     canon[8] = fnmadd(sa, sc, ca_cb * cc);
   }
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col) m[3 * Seq::axis_of[row] + Seq::axis_of[col]] = canon[3 * row + col];
-  if (xsimd::any(bad)) [[unlikely]] {
-    const B nan(std::numeric_limits<T>::quiet_NaN());
-    for (auto& e : m) e = xsimd::select(bad, nan, e);
+}
+
+template <class T, class A, class Seq>
+inline void signed_matrix(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, batch<T, A> cb, batch<T, A> sc,
+                          batch<T, A> cc, batch<T, A> (&m)[9]) noexcept {
+  if constexpr (Seq::odd) matrix_from_sincos<T, A, Seq>(-sa, ca, -sb, cb, -sc, cc, m);
+  else matrix_from_sincos<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
+}
+
+// A batch with at least one angle outside sincos's fast range (huge, infinite or NaN): the full
+// sincos, and a NaN or infinite angle (NaN sine) makes that matrix NaN as a whole, not only the
+// entries that depend on the bad angle. Out of line: it is rare.
+template <class T, class A, class Seq>
+[[gnu::noinline]] void compose_matrix_slow(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
+  using B = batch<T, A>;
+  B sa, ca, sb, cb, sc, cc;
+  sincos<T, A>(a, sa, ca);
+  sincos<T, A>(b, sb, cb);
+  sincos<T, A>(c, sc, cc);
+  signed_matrix<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
+  const B sum = sa + sb + sc;
+  const auto bad = sum != sum;
+  const B nan(std::numeric_limits<T>::quiet_NaN());
+  for (auto& e : m) e = xsimd::select(bad, nan, e);
+}
+
+// Computes the 9 entries (row-major) of R_i(a) R_j(b) R_k(c) for one batch.
+template <class T, class A, class Seq>
+inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
+  using B = batch<T, A>;
+  if (!xsimd::all(in_fast_range<T, A>(a) && in_fast_range<T, A>(b) && in_fast_range<T, A>(c))) [[unlikely]] {
+    compose_matrix_slow<T, A, Seq>(a, b, c, m);
+    return;
   }
+  B ra, rb, rc, sa, ca, sb, cb, sc, cc;
+  batch<int_for<T>, A> qa, qb, qc;
+  // Odd permutations negate the sines; reduce_fast folds that into the quadrant for free.
+  reduce_fast<T, A, Seq::odd>(a, ra, qa);
+  reduce_fast<T, A, Seq::odd>(b, rb, qb);
+  reduce_fast<T, A, Seq::odd>(c, rc, qc);
+  sincos_from_reduced<T, A>(ra, qa, sa, ca);
+  sincos_from_reduced<T, A>(rb, qb, sb, cb);
+  sincos_from_reduced<T, A>(rc, qc, sc, cc);
+  matrix_from_sincos<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
 }
 
 // One chunk: n orientations from a, b, c to out[0..8]. `stream`: use non-temporal stores where the

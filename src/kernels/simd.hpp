@@ -62,6 +62,25 @@ inline batch<T, A> blend_bits(batch<T, A> m, batch<T, A> x, batch<T, A> y) noexc
   return (x & m) | (y & ~m);  // not xsimd::bitwise_andnot: its operand order differs between archs
 }
 
+// Per lane: the sign bit of `selector` set ? if_set : if_clear. One instruction on AVX2 (blendv)
+// and AVX-512 (movepi -> mask, masked blend).
+template <class T, class A>
+inline batch<T, A> select_by_sign(batch<T, A> selector, batch<T, A> if_set, batch<T, A> if_clear) noexcept {
+  if constexpr (is_avx512<A>) {
+    if constexpr (std::is_same_v<T, float>)
+      return _mm512_mask_blend_ps(_mm512_movepi32_mask(_mm512_castps_si512(selector)), if_clear, if_set);
+    else
+      return _mm512_mask_blend_pd(_mm512_movepi64_mask(_mm512_castpd_si512(selector)), if_clear, if_set);
+  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    if constexpr (std::is_same_v<T, float>) return _mm256_blendv_ps(if_clear, if_set, selector);
+    else return _mm256_blendv_pd(if_clear, if_set, selector);
+  } else {
+    __m128i m = _mm_srai_epi32(xsimd::bitwise_cast<batch<std::int32_t, A>>(selector), 31);
+    if constexpr (std::is_same_v<T, double>) m = _mm_shuffle_epi32(m, _MM_SHUFFLE(3, 3, 1, 1));
+    return blend_bits(xsimd::bitwise_cast<batch<T, A>>(batch<std::int32_t, A>(m)), if_set, if_clear);
+  }
+}
+
 // Non-temporal store of a full batch to a sizeof(batch)-aligned address.
 template <class T, class A>
 inline void store_stream(T* p, batch<T, A> v) noexcept {

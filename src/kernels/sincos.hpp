@@ -35,9 +35,10 @@ struct sincos_constants<float> {
   static constexpr float magic = 0x1.8p23f;  // 1.5 * 2^23: adding it rounds to an integer
   static constexpr float fast_limit = 8192.0f;  // |k| <= 5216 < 2^13, see half_pi_f
   static constexpr const float* half_pi = trig::half_pi_f;
-  // sin(r) = r + r^3 * (s0 + s1 z + s2 z^2), cos(r) = 1 - z/2 + z^2 (c0 + c1 z + c2 z^2), z = r^2
+  static constexpr const float* half_pi_fma = trig::half_pi_fma_f;
+  // sin(r) = r + r^3 * (s0 + s1 z + s2 z^2), cos(r) = 1 + z (c0 + c1 z + c2 z^2 + c3 z^3), z = r^2
   static constexpr float sin_poly[] = {-1.6666654611e-1f, 8.3321608736e-3f, -1.9515295891e-4f};
-  static constexpr float cos_poly[] = {4.166664568298827e-2f, -1.388731625493765e-3f, 2.443315711809948e-5f};
+  static constexpr float cos_poly[] = {-0.5f, 4.166664568298827e-2f, -1.388731625493765e-3f, 2.443315711809948e-5f};
 };
 
 template <>
@@ -46,10 +47,11 @@ struct sincos_constants<double> {
   static constexpr double magic = 0x1.8p52;
   static constexpr double fast_limit = 1048576.0;  // |k| <= 667544 < 2^20, see half_pi_d
   static constexpr const double* half_pi = trig::half_pi_d;
+  static constexpr const double* half_pi_fma = trig::half_pi_fma_d;
   static constexpr double sin_poly[] = {-1.66666666666666324348e-01, 8.33333333332248946124e-03,
                                         -1.98412698298579493134e-04, 2.75573137070700676789e-06,
                                         -2.50507602534068634195e-08, 1.58969099521155010221e-10};
-  static constexpr double cos_poly[] = {4.16666666666666019037e-02,  -1.38888888888741095749e-03,
+  static constexpr double cos_poly[] = {-0.5, 4.16666666666666019037e-02,  -1.38888888888741095749e-03,
                                         2.48015872894767294178e-05,  -2.75573143513906633035e-07,
                                         2.08757232129817482790e-09, -1.13596475577881948265e-11};
 };
@@ -75,7 +77,7 @@ template <class T, class A>
   quadrant.store_aligned(qs);
   constexpr T limit = sincos_constants<T>::fast_limit;
   for (std::size_t i = 0; i < W; ++i) {
-    if (xs[i] > limit || xs[i] < -limit) {  // false for NaN, which the fast path already handles
+    if (!(xs[i] <= limit && xs[i] >= -limit)) {  // huge, +-Inf and NaN (which gets a NaN r)
       const detail::reduced_angle red = detail::reduce_half_pi(static_cast<double>(xs[i]));
       rs[i] = static_cast<T>(red.r);
       qs[i] = red.quadrant;
@@ -85,37 +87,74 @@ template <class T, class A>
   quadrant = batch<int_for<T>, A>::load_aligned(qs);
 }
 
+// True for lanes the fast path handles: |x| <= fast_limit (false for NaN and +-Inf too).
 template <class T, class A>
-inline void sincos(batch<T, A> x, batch<T, A>& sin_out, batch<T, A>& cos_out) noexcept {
+inline auto in_fast_range(batch<T, A> x) noexcept {
+  return xsimd::abs(x) <= batch<T, A>(sincos_constants<T>::fast_limit);
+}
+
+// Step 1-2: r and the quadrant (in the low bits of an integer batch), valid where in_fast_range.
+// NegateSin: the quadrant is offset by 2, so that sincos_from_reduced yields -sin(x) (and cos(x))
+// at no cost; the magic constant carries the offset.
+// With a real FMA, x - k*g0 is exact for g0 = pi/2 rounded to T, and 3 parts suffice; without,
+// the 4-part split has trailing zeros so that each k*part is exact.
+template <class T, class A, bool NegateSin = false>
+inline void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& quadrant) noexcept {
+  using B = batch<T, A>;
+  using K = sincos_constants<T>;
+  constexpr T magic = NegateSin ? K::magic + T(2) : K::magic;
+  const B shifted = fmadd(x, B(K::two_over_pi), B(magic));
+  const B k = shifted - B(magic);
+  if constexpr (has_native_fma<A>) {
+    r = fnmadd(k, B(K::half_pi_fma[0]), x);
+    r = fnmadd(k, B(K::half_pi_fma[1]), r);
+    r = fnmadd(k, B(K::half_pi_fma[2]), r);
+  } else {
+    r = fnmadd(k, B(K::half_pi[0]), x);
+    r = fnmadd(k, B(K::half_pi[1]), r);
+    r = fnmadd(k, B(K::half_pi[2]), r);
+    r = fnmadd(k, B(K::half_pi[3]), r);
+  }
+  quadrant = xsimd::bitwise_cast<batch<int_for<T>, A>>(shifted);
+}
+
+// Step 4: sine and cosine of x = quadrant * pi/2 + r.
+template <class T, class A>
+inline void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A> quadrant, batch<T, A>& sin_out,
+                                batch<T, A>& cos_out) noexcept {
   using B = batch<T, A>;
   using I = batch<int_for<T>, A>;
   using K = sincos_constants<T>;
-  constexpr int sign_shift = static_cast<int>(sizeof(T) * 8 - 2);  // quadrant bit 1 -> sign bit
-
-  const auto large = xsimd::abs(x) > B(K::fast_limit);
-  const bool any_large = xsimd::any(large);
-  // Infinite lanes become NaN before any arithmetic, so that Inf - Inf never raises FE_INVALID.
-  const B xr = any_large ? xsimd::select(large, B(T(0)), x) : x;
-  const B shifted = fmadd(xr, B(K::two_over_pi), B(K::magic));
-  const B k = shifted - B(K::magic);
-  B r = fnmadd(k, B(K::half_pi[0]), xr);
-  r = fnmadd(k, B(K::half_pi[1]), r);
-  r = fnmadd(k, B(K::half_pi[2]), r);
-  r = fnmadd(k, B(K::half_pi[3]), r);
-  I quadrant = xsimd::bitwise_cast<I>(shifted);
-  if (any_large) [[unlikely]]
-    reduce_large_lanes<T, A>(x, r, quadrant);
-
+  constexpr int bits = static_cast<int>(sizeof(T) * 8);
   const B z = r * r;
   const B s = fmadd(r * z, horner<T, A>(z, K::sin_poly), r);
-  const B c = fmadd(z * z, horner<T, A>(z, K::cos_poly), fnmadd(B(T(0.5)), z, B(T(1))));
+  const B c = fmadd(horner<T, A>(z, K::cos_poly), z, B(T(1)));
+  // Odd quadrants swap sine and cosine (quadrant bit 0 moved to the sign bit selects); sin is
+  // negated in quadrants 2, 3 and cos in 1, 2 (bit 1 of quadrant, resp. quadrant + 1).
+  const B sign_mask(T(-0.0));
+  const B odd = xsimd::bitwise_cast<B>(quadrant << (bits - 1));
+  const B sin_sign = xsimd::bitwise_cast<B>(quadrant << (bits - 2)) & sign_mask;
+  const B cos_sign = xsimd::bitwise_cast<B>((quadrant + I(1)) << (bits - 2)) & sign_mask;
+  sin_out = select_by_sign(odd, c, s) ^ sin_sign;
+  cos_out = select_by_sign(odd, s, c) ^ cos_sign;
+}
 
-  // Odd quadrants swap sine and cosine; sin is negated in quadrants 2, 3 and cos in 1, 2.
-  const B swap = xsimd::bitwise_cast<B>(I(0) - (quadrant & I(1)));
-  const B sin_sign = xsimd::bitwise_cast<B>((quadrant & I(2)) << sign_shift);
-  const B cos_sign = xsimd::bitwise_cast<B>(((quadrant + I(1)) & I(2)) << sign_shift);
-  sin_out = blend_bits(swap, c, s) ^ sin_sign;
-  cos_out = blend_bits(swap, s, c) ^ cos_sign;
+// The whole sincos for any input: the fast path, plus the exact reduction for the lanes outside it.
+template <class T, class A>
+inline void sincos(batch<T, A> x, batch<T, A>& sin_out, batch<T, A>& cos_out) noexcept {
+  using B = batch<T, A>;
+  B r;
+  batch<int_for<T>, A> quadrant;
+  const auto fast = in_fast_range<T, A>(x);
+  if (xsimd::all(fast)) [[likely]] {
+    reduce_fast<T, A>(x, r, quadrant);
+  } else {
+    // Lanes outside the range (huge, +-Inf, NaN) enter the fast path's arithmetic as 0, so that
+    // Inf - Inf never raises FE_INVALID; then the exact reduction replaces them.
+    reduce_fast<T, A>(xsimd::select(fast, x, B(T(0))), r, quadrant);
+    reduce_large_lanes<T, A>(x, r, quadrant);
+  }
+  sincos_from_reduced<T, A>(r, quadrant, sin_out, cos_out);
 }
 
 }  // namespace gimbal::kernels
