@@ -1,0 +1,96 @@
+// Text I/O of the `gimbal` tool: reading whole inputs, parsing angle triples, formatting numbers, and
+// output files that appear (or change) only when a run succeeds.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdio>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gimbal/soa.hpp"
+
+namespace gimbal::cli {
+
+// `text` in single quotes for a message, with control and non-ASCII bytes as \xNN and anything past
+// 40 characters cut to "...": input lines can hold anything.
+std::string quoted(std::string_view text);
+
+// The name messages use for an input or output path: "<stdin>" / "<stdout>" for "-".
+std::string input_name(const std::string& path);
+
+// All bytes of `path`, or of standard input for "-". Throws user_error naming the file and the
+// system's reason when it cannot be opened or read (missing, a directory, no permission, I/O error).
+std::string read_input(const std::string& path);
+
+// Parses one number, the whole of `token`: what std::from_chars accepts in its general format
+// (decimal, optional exponent; "inf", "infinity", "nan", "nan(...)" in any case), with an optional
+// leading '-' or '+'. Locale-independent. A value whose magnitude is too small for a double becomes
+// +-0 (that is its correctly rounded value); one too large is an error. Returns what is wrong, or
+// nothing.
+std::optional<std::string> parse_number(std::string_view token, double& value);
+
+// Angle columns in the sequence's order (a, b, c), in radians.
+template <real T>
+struct angle_columns {
+  std::vector<T> a, b, c;
+};
+
+struct angle_format {
+  bool degrees = false;  // input in degrees; converted to radians in double, then rounded to T
+};
+
+// Parses `text`: one angle triple a line, the three numbers separated by whitespace or by single
+// commas (with optional whitespace around them); '#' starts a comment running to the end of the line;
+// blank and comment-only lines are skipped; a UTF-8 byte-order mark at the start is ignored.
+//
+// For T = float, an angle (in radians, after any degree conversion) larger in magnitude than the
+// largest float, 3.40282347e+38, is an error rather than a silent infinity (which would turn the
+// matrix into NaN); angles too small for a float round to +-0 or a denormal, as a cast would.
+// +-Inf and NaN are accepted and passed through (the kernel makes that matrix NaN).
+//
+// Every malformed line adds "NAME:LINE: what is wrong" to `errors` (NAME is `name`, LINE counts from
+// 1); when `errors` is not empty on return, the columns are incomplete and must not be used.
+template <real T>
+angle_columns<T> parse_angles(std::string_view text, std::string_view name, angle_format format,
+                              std::vector<std::string>& errors);
+
+// Where results go. "-" is standard output. Any other path is written through a temporary file in the
+// same directory, which commit() flushes, syncs and renames over the path: until then the path is
+// untouched, and if commit() is never reached (an error, an exception, SIGINT/SIGTERM/SIGHUP) the
+// temporary is removed. The new file gets the mode of the file it replaces, or 0666 minus the umask.
+// A path that exists and is not a regular file (/dev/null, a FIFO, a terminal) is written directly.
+// A symbolic link is followed: the file it points to is replaced, the link stays.
+class output_file {
+ public:
+  explicit output_file(const std::string& path);  // throws user_error if it cannot be created
+  ~output_file();
+  output_file(const output_file&) = delete;
+  output_file& operator=(const output_file&) = delete;
+
+  void write(std::string_view bytes);  // throws user_error on a write error (disk full, EPIPE, ...)
+  void commit();                       // throws user_error if the data cannot be made durable
+
+  const std::string& name() const noexcept { return name_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& what, int error_number) const;
+  void discard() noexcept;
+
+  std::string name_;    // for messages
+  std::string target_;  // the file that commit() replaces; empty when writing directly
+  std::string temp_;    // the temporary being written; empty when none
+  std::FILE* stream_ = nullptr;
+  bool owns_stream_ = false;
+};
+
+// Writes the 9 row-major entries of every matrix in `planes` to `out`, one matrix a line, space
+// separated, each with `digits` significant digits (as printf's %.{digits}g, but locale-independent).
+// NaN is printed as "nan" whatever its sign bit.
+template <real T>
+void write_matrices(const std::array<std::span<const T>, 9>& planes, int digits, output_file& out);
+
+}  // namespace gimbal::cli
