@@ -101,9 +101,9 @@ inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T,
   reduce_fast<T, A, Seq::odd>(a, ra, qa);
   reduce_fast<T, A, Seq::odd>(b, rb, qb);
   reduce_fast<T, A, Seq::odd>(c, rc, qc);
-  sincos_from_reduced<T, A>(ra, qa, sa, ca);
-  sincos_from_reduced<T, A>(rb, qb, sb, cb);
-  sincos_from_reduced<T, A>(rc, qc, sc, cc);
+  sincos_from_reduced<T, A, Seq::odd>(ra, qa, sa, ca);
+  sincos_from_reduced<T, A, Seq::odd>(rb, qb, sb, cb);
+  sincos_from_reduced<T, A, Seq::odd>(rc, qc, sc, cc);
   matrix_from_sincos<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
 }
 

@@ -94,8 +94,8 @@ inline auto in_fast_range(batch<T, A> x) noexcept {
 }
 
 // Step 1-2: r and the quadrant (in the low bits of an integer batch), valid where in_fast_range.
-// NegateSin: the quadrant is offset by 2, so that sincos_from_reduced yields -sin(x) (and cos(x))
-// at no cost; the magic constant carries the offset.
+// NegateSin: the quadrant is offset by 2 (x + pi), which sincos_from_reduced<NegateSin> turns into
+// -sin(x) and cos(x) at no cost; the magic constant carries the offset.
 // With a real FMA, x - k*g0 is exact for g0 = pi/2 rounded to T, and 3 parts suffice; without,
 // the 4-part split has trailing zeros so that each k*part is exact.
 template <class T, class A, bool NegateSin = false>
@@ -118,8 +118,9 @@ inline void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& qua
   quadrant = xsimd::bitwise_cast<batch<int_for<T>, A>>(shifted);
 }
 
-// Step 4: sine and cosine of x = quadrant * pi/2 + r.
-template <class T, class A>
+// Step 4: sine and cosine of x = quadrant * pi/2 + r (with NegateSin, of the x whose quadrant was
+// offset by 2 in reduce_fast: -sin(x) and cos(x)).
+template <class T, class A, bool NegateSin = false>
 inline void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A> quadrant, batch<T, A>& sin_out,
                                 batch<T, A>& cos_out) noexcept {
   using B = batch<T, A>;
@@ -134,7 +135,9 @@ inline void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A> quadrant, ba
   const B sign_mask(T(-0.0));
   const B odd = xsimd::bitwise_cast<B>(quadrant << (bits - 1));
   const B sin_sign = xsimd::bitwise_cast<B>(quadrant << (bits - 2)) & sign_mask;
-  const B cos_sign = xsimd::bitwise_cast<B>((quadrant + I(1)) << (bits - 2)) & sign_mask;
+  // cos(x) = sin(x + pi/2); with NegateSin the quadrant already holds 2 more than x's, which
+  // the sine wants (sin(x + pi) = -sin x) and the cosine must not (cos(x + pi) = -cos x).
+  const B cos_sign = xsimd::bitwise_cast<B>((quadrant + I(NegateSin ? 3 : 1)) << (bits - 2)) & sign_mask;
   sin_out = select_by_sign(odd, c, s) ^ sin_sign;
   cos_out = select_by_sign(odd, s, c) ^ cos_sign;
 }
