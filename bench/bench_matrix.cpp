@@ -6,6 +6,7 @@
 //   reference                 gimbal::reference::euler_to_matrix per element (double), stored as TYPE
 //   naive eigen glm           the peers (peers.hpp), split over the same threads
 //   memcpy                    the roofline: 48 B (float) / 96 B (double) of traffic per orientation
+// --gimbal_quick: N = 1000, 32768, 10^7, and no slow rows (scalar, reference, peers) above 10^5.
 // Traffic per orientation: 3 angles read + 9 entries written = 12 * sizeof(T) bytes.
 #include <string>
 
@@ -26,12 +27,12 @@ constexpr std::size_t bytes_per_orientation = 12 * sizeof(T);
 template <class T>
 constexpr double tolerance = sizeof(T) == 4 ? 1e-5 : 1e-13;
 
-// The common body: angles and output allocated (outside the timing), one warm-up call checked
+// The common body: angles and output from the cache (set up outside the timing), one warm-up call checked
 // against the reference, then the timed loop.
 template <class T, class Call>
 void run_matrix(benchmark::State& state, std::size_t n, const Call& call) {
-  const auto angles = make_angles<T>(n);
-  auto out = make_output<T, 9>(n);
+  const auto& angles = cached_angles<T>(n);
+  auto& out = cached_output<T, 9>(n);
   const gimbal::matrix_planes<T> planes = out.planes();
   call(angles, planes);
   if (const double error = max_error_vs_reference(gimbal::yaw_pitch_roll, angles, out); !(error <= tolerance<T>)) {
@@ -52,7 +53,11 @@ void register_type(std::size_t threads, std::size_t n, bool peers) {
   using angles_t = gimbal::vec3_buffer<T>;
   using planes_t = gimbal::matrix_planes<T>;
 
+  // --gimbal_quick keeps the slow rows (about 30 M orientations/s or less: the scalar target, the
+  // reference and the peers) to the in-cache sizes, where the naive-loop bar is measured.
+  const bool slow_rows = !quick() || n <= 100000;
   for (gimbal::simd_target target : supported_targets()) {
+    if (target == gimbal::simd_target::scalar && !slow_rows) continue;
     const gimbal::exec options = exec_for(threads, target);
     add(family, type, gimbal::target_name(target), threads, n, [=](benchmark::State& state) {
       run_matrix<T>(state, n, [&](const angles_t& angles, const planes_t& planes) {
@@ -61,19 +66,21 @@ void register_type(std::size_t threads, std::size_t n, bool peers) {
     });
   }
 
-  add(family, type, "reference", threads, n, [=](benchmark::State& state) {
-    run_matrix<T>(state, n, [&](const angles_t& angles, const planes_t& planes) {
-      run_split(threads, n, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-          const auto m = gimbal::reference::euler_to_matrix(gimbal::yaw_pitch_roll, angles[0][i], angles[1][i],
-                                                            angles[2][i]);
-          for (std::size_t e = 0; e < 9; ++e) planes[e][i] = static_cast<T>(m[e]);
-        }
+  if (slow_rows) {
+    add(family, type, "reference", threads, n, [=](benchmark::State& state) {
+      run_matrix<T>(state, n, [&](const angles_t& angles, const planes_t& planes) {
+        run_split(threads, n, [&](std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i) {
+            const auto m = gimbal::reference::euler_to_matrix(gimbal::yaw_pitch_roll, angles[0][i], angles[1][i],
+                                                              angles[2][i]);
+            for (std::size_t e = 0; e < 9; ++e) planes[e][i] = static_cast<T>(m[e]);
+          }
+        });
       });
     });
-  });
+  }
 
-  if (peers) {
+  if (peers && slow_rows) {
     using peer_fn = void (*)(const T*, const T*, const T*, T* const[9], std::size_t, std::size_t);
     const std::pair<const char*, peer_fn> list[] = {
         {"naive", &peers::naive_ypr}, {"eigen", &peers::eigen_ypr}, {"glm", &peers::glm_ypr}};

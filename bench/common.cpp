@@ -156,8 +156,8 @@ void memcpy_roofline(benchmark::State& state, std::size_t items, std::size_t byt
     return;
   }
   const std::size_t bytes = items * bytes_per_item / 2;
-  auto src = make_output<std::byte, 1>(bytes);
-  auto dst = make_output<std::byte, 1>(bytes);
+  auto& src = cached_output<std::byte, 1, 0>(bytes);
+  auto& dst = cached_output<std::byte, 1, 1>(bytes);
   std::byte* const to = dst[0].data();
   const std::byte* const from = src[0].data();
   auto copy = [&] { run_split(threads, bytes, [&](std::size_t b, std::size_t e) { std::memcpy(to + b, from + b, e - b); }); };

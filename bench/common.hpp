@@ -150,6 +150,56 @@ gimbal::soa_buffer<T, Planes> make_output(std::size_t n) {
   return out;
 }
 
+// The same buffers, kept between benchmarks: one slot per (buffer type, Slot), holding the last size
+// asked for (rebuilt, the old one freed first, when the size changes). Setting up 10^7 angles and
+// matrices costs more than timing them, and Google Benchmark calls a body several times (the
+// iteration-count search, then each repetition), so register the benchmarks of one size together
+// and take their inputs from here. Main thread only. Outputs hold whatever the last user wrote.
+template <class T>
+const gimbal::vec3_buffer<T>& cached_angles(std::size_t n) {
+  static std::size_t size = static_cast<std::size_t>(-1);
+  static gimbal::vec3_buffer<T> angles;
+  if (size != n) {
+    angles = gimbal::vec3_buffer<T>();
+    angles = make_angles<T>(n);
+    size = n;
+  }
+  return angles;
+}
+template <class T>
+const gimbal::vec3_buffer<T>& cached_points(std::size_t n) {
+  static std::size_t size = static_cast<std::size_t>(-1);
+  static gimbal::vec3_buffer<T> points;
+  if (size != n) {
+    points = gimbal::vec3_buffer<T>();
+    points = make_points<T>(n);
+    size = n;
+  }
+  return points;
+}
+template <class T>
+const gimbal::soa_buffer<T, 1>& cached_array(std::size_t count) {
+  static std::size_t size = static_cast<std::size_t>(-1);
+  static gimbal::soa_buffer<T, 1> array;
+  if (size != count) {
+    array = gimbal::soa_buffer<T, 1>();
+    array = make_array<T>(count);
+    size = count;
+  }
+  return array;
+}
+template <class T, std::size_t Planes, int Slot = 0>
+gimbal::soa_buffer<T, Planes>& cached_output(std::size_t n) {
+  static std::size_t size = static_cast<std::size_t>(-1);
+  static gimbal::soa_buffer<T, Planes> out;
+  if (size != n) {
+    out = gimbal::soa_buffer<T, Planes>();
+    out = make_output<T, Planes>(n);
+    size = n;
+  }
+  return out;
+}
+
 // ---- threads ----------------------------------------------------------------------------------
 
 // A TBB arena of `threads` threads, made once per count and kept.
