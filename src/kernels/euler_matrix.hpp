@@ -98,9 +98,10 @@ inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T,
   B ra, rb, rc, sa, ca, sb, cb, sc, cc;
   batch<int_for<T>, A> qa, qb, qc;
   // Odd permutations negate the sines; reduce_fast folds that into the quadrant for free.
-  reduce_fast<T, A, Seq::odd>(a, ra, qa);
-  reduce_fast<T, A, Seq::odd>(b, rb, qb);
-  reduce_fast<T, A, Seq::odd>(c, rc, qc);
+  constexpr bool coarse = std::is_same_v<T, float>;
+  reduce_fast<T, A, Seq::odd, coarse>(a, ra, qa);
+  reduce_fast<T, A, Seq::odd, coarse>(b, rb, qb);
+  reduce_fast<T, A, Seq::odd, coarse>(c, rc, qc);
   sincos_from_reduced<T, A, Seq::odd>(ra, qa, sa, ca);
   sincos_from_reduced<T, A, Seq::odd>(rb, qb, sb, cb);
   sincos_from_reduced<T, A, Seq::odd>(rc, qc, sc, cc);

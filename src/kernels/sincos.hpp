@@ -98,7 +98,11 @@ inline auto in_fast_range(batch<T, A> x) noexcept {
 // -sin(x) and cos(x) at no cost; the magic constant carries the offset.
 // With a real FMA, x - k*g0 is exact for g0 = pi/2 rounded to T, and 3 parts suffice; without,
 // the 4-part split has trailing zeros so that each k*part is exact.
-template <class T, class A, bool NegateSin = false>
+// AbsoluteOnly: callers that need an absolute error bound only (the float matrix kernel: 1e-6)
+// drop the third part on FMA targets; r then errs by at most |k| * 2^-49 (< 1e-11 for
+// |x| <= fast_limit), which is far below float's resolution of the results but not a small
+// relative error when r itself is tiny.
+template <class T, class A, bool NegateSin = false, bool AbsoluteOnly = false>
 inline void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& quadrant) noexcept {
   using B = batch<T, A>;
   using K = sincos_constants<T>;
@@ -108,7 +112,7 @@ inline void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& qua
   if constexpr (has_native_fma<A>) {
     r = fnmadd(k, B(K::half_pi_fma[0]), x);
     r = fnmadd(k, B(K::half_pi_fma[1]), r);
-    r = fnmadd(k, B(K::half_pi_fma[2]), r);
+    if constexpr (!AbsoluteOnly) r = fnmadd(k, B(K::half_pi_fma[2]), r);
   } else {
     r = fnmadd(k, B(K::half_pi[0]), x);
     r = fnmadd(k, B(K::half_pi[1]), r);
