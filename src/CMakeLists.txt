@@ -5,6 +5,7 @@ add_library(gimbal STATIC
   dispatch.cpp
   matrix.cpp
   parallel.cpp
+  points.cpp
   reference.cpp
   trig.cpp
   trig_reduce.cpp

@@ -4,6 +4,7 @@
 #include "gimbal/convention.hpp"
 #include "gimbal/exec.hpp"
 #include "gimbal/matrix.hpp"
+#include "gimbal/points.hpp"
 #include "gimbal/reference.hpp"
 #include "gimbal/soa.hpp"
 #include "gimbal/trig.hpp"

@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "gimbal/exec.hpp"
+#include "points_table.hpp"
 
 namespace gimbal::detail {
 
@@ -26,6 +27,7 @@ template <class T>
 struct typed_kernels {
   euler_matrix_fn<T> euler_to_matrix[12];
   sincos_fn<T> sincos;
+  point_kernels<T> points;  // points_table.hpp
 };
 
 struct kernel_table {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <utility>
 
+#include "../kernels/points_scalar.hpp"
 #include "../kernels/table.hpp"
 #include "gimbal/reference.hpp"
 
@@ -35,6 +36,7 @@ constexpr typed_kernels<T> make_typed() {
     ((k.euler_to_matrix[S] = &euler_to_matrix_scalar<T, S>), ...);
   }(std::make_index_sequence<12>{});
   k.sincos = &sincos_scalar<T>;
+  k.points = scalar_points::make_point_kernels<T>();
   return k;
 }
 
