@@ -3,8 +3,15 @@
 
 gimbal_packages_build=(cmake g++ make libxsimd-dev libtbb-dev libgtest-dev)
 gimbal_packages_bench=(libbenchmark-dev libeigen3-dev libglm-dev python3)
+# tools/check --fuzz: libFuzzer needs clang; the sanitizer runtimes come with libclang-rt.
 gimbal_packages_fuzz=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
+# tools/check --accuracy: the MPFR reference for the double sincos check.
 gimbal_packages_accuracy=(libmpfr-dev)
+# tools/check --asan / --tsan use GCC's own sanitizer runtimes (libasan, libubsan, libtsan), which
+# come with g++; nothing more to install.
+gimbal_packages_sanitize=()
+# tools/check --tsan builds TBB from Debian's source package: apt-get source needs dpkg-source.
+gimbal_packages_tsan_tbb_source=(dpkg-dev xz-utils)
 
 # gimbal_require_packages GROUP...: installs (as root, with apt-get) or names the missing packages.
 gimbal_require_packages() {
@@ -26,4 +33,39 @@ gimbal_require_packages() {
     echo "install them with: sudo apt-get install ${missing[*]}" >&2
     return 1
   fi
+}
+
+# gimbal_build_tbb_tsan PREFIX: installs into PREFIX a oneTBB built with -fsanitize=thread, from
+# Debian's source package of the installed libtbb-dev (same version, so headers and library agree).
+# Kept between runs: does nothing when PREFIX already holds it. apt-get runs on a private state
+# folder (a deb-src list of its own), so the machine's apt configuration is not touched.
+gimbal_build_tbb_tsan() {
+  local prefix=$1
+  [ -f "$prefix/.gimbal-tbb-tsan-done" ] && return 0
+  local version work src_list
+  version=$(dpkg-query -W -f='${Version}' libtbb-dev)
+  work=$(mktemp -d)
+  src_list="deb-src [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg] http://deb.debian.org/debian"
+  local codename
+  codename=$(. /etc/os-release && echo "${VERSION_CODENAME:-bookworm}")
+  mkdir -p "$work/lists/partial" "$work/src"
+  printf '%s %s main\n%s %s-updates main\n' "$src_list" "$codename" "$src_list" "$codename" >"$work/sources.list"
+  printf 'deb-src [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg] http://deb.debian.org/debian-security %s-security main\n' \
+    "$codename" >>"$work/sources.list"
+  local apt_opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=$work/none"
+                  -o "Dir::State::Lists=$work/lists" -o "Dir::Cache=$work/cache" -o "APT::Sandbox::User=root")
+  echo "building oneTBB $version with -fsanitize=thread into $prefix (once)" >&2
+  apt-get "${apt_opts[@]}" update -qq >/dev/null
+  (cd "$work/src" && apt-get "${apt_opts[@]}" source -qq --download-only "onetbb=$version" >/dev/null)
+  (cd "$work/src" && tar xf onetbb_*.orig.tar.*)
+  local tree
+  tree=$(find "$work/src" -mindepth 1 -maxdepth 1 -type d | head -1)
+  # Debian's patches are not applied: none of them touches the scheduler's synchronisation.
+  cmake -S "$tree" -B "$work/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTBB_SANITIZE=thread -DTBB_TEST=OFF \
+    -DTBB_EXAMPLES=OFF -DTBBMALLOC_BUILD=OFF -DTBB_STRICT=OFF -DCMAKE_INSTALL_PREFIX="$prefix" >/dev/null
+  # The -Wtsan notes ("atomic_thread_fence is not supported") are expected; see tests/tsan.supp.
+  cmake --build "$work/build" -j"$(nproc)" >"$work/build.log" 2>&1 || { tail -50 "$work/build.log" >&2; return 1; }
+  cmake --install "$work/build" >/dev/null
+  touch "$prefix/.gimbal-tbb-tsan-done"
+  rm -rf "$work"
 }

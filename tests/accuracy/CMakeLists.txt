@@ -1,0 +1,24 @@
+# Accuracy, measured: the exhaustive float sincos test (all 2^32 inputs, every SIMD target) and the
+# double sincos check against MPFR. Minutes of CPU, so not part of the default build: tools/check
+# --accuracy (preset "accuracy") turns GIMBAL_BUILD_ACCURACY on and runs ctest -L accuracy.
+option(GIMBAL_BUILD_ACCURACY "Build the exhaustive float and MPFR double sincos accuracy tests" OFF)
+if(NOT GIMBAL_BUILD_ACCURACY)
+  return()
+endif()
+
+find_path(GIMBAL_MPFR_INCLUDE_DIR mpfr.h)
+find_library(GIMBAL_MPFR_LIBRARY mpfr)
+find_library(GIMBAL_GMP_LIBRARY gmp)
+if(NOT GIMBAL_MPFR_INCLUDE_DIR OR NOT GIMBAL_MPFR_LIBRARY OR NOT GIMBAL_GMP_LIBRARY)
+  message(FATAL_ERROR "GIMBAL_BUILD_ACCURACY needs MPFR and GMP (Debian: libmpfr-dev)")
+endif()
+
+add_custom_target(gimbal_accuracy)
+foreach(name sincos_float_exhaustive sincos_double_mpfr)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE gimbal::gimbal gimbal_flags ${GIMBAL_MPFR_LIBRARY} ${GIMBAL_GMP_LIBRARY})
+  target_include_directories(${name} PRIVATE ${GIMBAL_MPFR_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  add_dependencies(gimbal_accuracy ${name})
+  add_test(NAME accuracy.${name} COMMAND ${name})
+  set_tests_properties(accuracy.${name} PROPERTIES LABELS accuracy TIMEOUT 1800 RUN_SERIAL TRUE)
+endforeach()
