@@ -10,7 +10,7 @@ if(NOT Python3_Interpreter_FOUND)
   return()
 endif()
 
-foreach(group Output Numbers InputFormat Errors AtomicOutput Info Help)
+foreach(group Output Numbers NonFinite InputFormat Errors AtomicOutput Info Help)
   add_test(NAME cli.${group}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py
                    --gimbal $<TARGET_FILE:gimbal_cli> --version ${PROJECT_VERSION} ${group})

@@ -128,6 +128,11 @@ class CliTestCase(unittest.TestCase):
             self.assertEqual(len(row), 9, "9 space-separated entries a line: %r" % row)
         return [[float(v) for v in row] for row in rows]
 
+    def assertIdentity(self, text):
+        # Compared as numbers: the sign of a zero entry is not part of the contract.
+        self.assertTrue(text.endswith("\n"))
+        self.assertEqual(self.matrices(text), [[1, 0, 0, 0, 1, 0, 0, 0, 1]])
+
     def assertClose(self, got, expected, tolerance, context=""):
         for k, (g, e) in enumerate(zip(got, expected)):
             self.assertLessEqual(abs(g - e), tolerance, "%s entry %d: got %r, expected %r" % (context, k, g, e))
@@ -247,17 +252,27 @@ class Output(CliTestCase):
         self.assertEqual(os.path.getsize(self.path("empty.txt")), 0)
 
 
+NAN_SPELLINGS = ["nan", "NaN", "-nan", "NAN", "nan(123)", "inf", "-inf", "+inf", "Infinity", "-INFINITY"]
+
+
 class Numbers(CliTestCase):
+    def check_nan_rows(self, seq, args):
+        """Each spelling as each of the three angles, then a finite row: every non-finite row must be
+        9 NaN (include/gimbal/matrix.hpp), and the finite row none."""
+        text = "".join(f"{s} 0 0\n0 {s} 0\n0 0 {s}\n" for s in NAN_SPELLINGS) + "0.1 0.2 0.3\n"
+        lines = self.ok(["matrix", "--seq", seq] + args, text).splitlines()
+        self.assertEqual(len(lines), 3 * len(NAN_SPELLINGS) + 1)
+        for k, line in enumerate(lines[:-1]):
+            self.assertEqual(line, " ".join(["nan"] * 9), "%s %s, input line %d: NaN in, NaN out"
+                             % (seq, " ".join(args), k + 1))
+        self.assertNotIn("nan", lines[-1], "a non-finite row does not spill into the next")
+
     def test_nan_and_inf_spellings_give_nan_matrices(self):
-        spellings = ["nan", "NaN", "-nan", "NAN", "nan(123)", "inf", "-inf", "+inf", "Infinity", "-INFINITY"]
+        # The tool's part: every spelling reads as the non-finite value it names. The scalar target
+        # computes through the reference, which makes the whole matrix NaN.
         for seq in ("ZYX", "zxz"):
-            text = "".join(f"{s} 0 0\n0 {s} 0\n0 0 {s}\n" for s in spellings) + "0.1 0.2 0.3\n"
-            for target in supported_targets():
-                lines = self.ok(["matrix", "--seq", seq, "--target", target], text).splitlines()
-                self.assertEqual(len(lines), 3 * len(spellings) + 1)
-                for line in lines[:-1]:
-                    self.assertEqual(line, " ".join(["nan"] * 9), "%s %s: NaN in, NaN out" % (seq, target))
-                self.assertNotIn("nan", lines[-1], "a non-finite row does not spill into the next")
+            for precision in ([], ["--float"]):
+                self.check_nan_rows(seq, ["--target", "scalar"] + precision)
 
     def test_number_forms(self):
         forms = {"1": 1.0, "+1": 1.0, "-1": -1.0, ".5": 0.5, "5.": 5.0, "1e0": 1.0, "1E+0": 1.0, "10e-1": 1.0,
@@ -276,6 +291,17 @@ class Numbers(CliTestCase):
         # A decimal comma locale must not change how "0.5" reads (from_chars is locale-independent).
         out = self.ok(["matrix", "--seq", "ZYX"], "0.5 0 0\n", env_extra={"LC_ALL": "de_DE.UTF-8", "LANG": "de_DE.UTF-8"})
         self.assertClose(self.matrices(out)[0], reference("ZYX", 0.5, 0, 0), DOUBLE_TOLERANCE)
+
+
+class NonFinite(CliTestCase):
+    """The library's NaN contract, through the tool, on every target this CPU runs."""
+
+    def test_every_target(self):
+        for target in supported_targets():
+            for seq in ("ZYX", "zxz"):
+                for precision in ([], ["--float"]):
+                    with self.subTest(target=target, seq=seq, precision=precision):
+                        Numbers.check_nan_rows(self, seq, ["--target", target] + precision)
 
 
 # --- input format -------------------------------------------------------------------------------
@@ -475,7 +501,7 @@ class AtomicOutput(CliTestCase):
         os.chmod(out, 0o640)
         self.ok(["matrix", "--seq", "ZYX", "-o", out], "0 0 0\n")
         with open(out) as f:
-            self.assertEqual(f.read(), "1 0 0 0 1 0 0 0 1\n")
+            self.assertIdentity(f.read())
         self.assertEqual(stat.S_IMODE(os.stat(out).st_mode), 0o640)
         self.assertEqual(sorted(os.listdir(self.dir)), ["out.txt"])
 
@@ -490,7 +516,7 @@ class AtomicOutput(CliTestCase):
         inp = self.write("angles.txt", "0 0 0\n")
         self.ok(["matrix", "--seq", "ZYX", "-i", inp, "-o", inp])
         with open(inp) as f:
-            self.assertEqual(f.read(), "1 0 0 0 1 0 0 0 1\n")
+            self.assertIdentity(f.read())
 
     def test_symlink_is_followed(self):
         real = self.write("real.txt", self.ORIGINAL)
@@ -499,7 +525,7 @@ class AtomicOutput(CliTestCase):
         self.ok(["matrix", "--seq", "ZYX", "-o", link], "0 0 0\n")
         self.assertTrue(os.path.islink(link))
         with open(real) as f:
-            self.assertEqual(f.read(), "1 0 0 0 1 0 0 0 1\n")
+            self.assertIdentity(f.read())
         self.assertEqual(sorted(os.listdir(self.dir)), ["link.txt", "real.txt"])
 
     def test_devices_are_written_directly(self):
