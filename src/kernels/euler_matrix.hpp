@@ -81,8 +81,7 @@ template <class T, class A, class Seq>
   sincos<T, A>(b, sb, cb);
   sincos<T, A>(c, sc, cc);
   signed_matrix<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
-  const B sum = sa + sb + sc;
-  const auto bad = sum != sum;
+  const auto bad = is_nan<T, A>(sa + sb + sc);
   const B nan(std::numeric_limits<T>::quiet_NaN());
   for (auto& e : m) e = xsimd::select(bad, nan, e);
 }

@@ -56,6 +56,13 @@ inline batch<T, A> fnmadd(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept 
   }
 }
 
+// NaN lanes. Not `x != x`: xsimd 8.1 compiles != with _CMP_NEQ_OQ on AVX and AVX-512, which is
+// false for NaN (SSE2's cmpneq is true); == is ordered everywhere, so !(x == x) is right on all.
+template <class T, class A>
+inline auto is_nan(batch<T, A> x) noexcept {
+  return !(x == x);
+}
+
 // Bitwise select on full-width lane masks (all ones / all zeros): m ? x : y.
 template <class T, class A>
 inline batch<T, A> blend_bits(batch<T, A> m, batch<T, A> x, batch<T, A> y) noexcept {
