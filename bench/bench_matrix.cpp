@@ -3,6 +3,7 @@
 //
 // Names: matrix/TYPE/IMPL/threads:T/N:N with IMPL one of
 //   avx512 avx2 sse2 scalar   gimbal::euler_to_matrix(yaw_pitch_roll, ..., exec{threads, target})
+//   avx512-stream, -nostream  the best target with streaming stores forced on / off (N >= 10^6)
 //   reference                 gimbal::reference::euler_to_matrix per element (double), stored as TYPE
 //   naive eigen glm           the peers (peers.hpp), split over the same threads
 //   memcpy                    the roofline: 48 B (float) / 96 B (double) of traffic per orientation
@@ -64,6 +65,23 @@ void register_type(std::size_t threads, std::size_t n, bool peers) {
         gimbal::euler_to_matrix<T>(gimbal::yaw_pitch_roll, angles[0], angles[1], angles[2], planes, options);
       });
     });
+  }
+
+  // The streaming-store choice, forced both ways on the best target where it matters (outputs far
+  // beyond L2): "-stream" always streams, "-nostream" never, the plain row uses the default
+  // threshold (exec::use_default_streaming).
+  if (n >= 1000000 && !supported_targets().empty()) {
+    const gimbal::simd_target best = supported_targets().back();
+    for (const bool stream : {true, false}) {
+      gimbal::exec options = exec_for(threads, best);
+      options.streaming_min_bytes = stream ? 0 : static_cast<std::size_t>(-1);
+      const std::string impl = std::string(gimbal::target_name(best)) + (stream ? "-stream" : "-nostream");
+      add(family, type, impl, threads, n, [=](benchmark::State& state) {
+        run_matrix<T>(state, n, [&](const angles_t& angles, const planes_t& planes) {
+          gimbal::euler_to_matrix<T>(gimbal::yaw_pitch_roll, angles[0], angles[1], angles[2], planes, options);
+        });
+      });
+    }
   }
 
   if (slow_rows) {

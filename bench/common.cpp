@@ -80,7 +80,8 @@ int add_registration(void (*fn)()) {
 
 bool quick() { return quick_mode; }
 
-std::vector<std::size_t> sizes(std::initializer_list<std::size_t> full, std::initializer_list<std::size_t> quick_sizes) {
+std::vector<std::size_t> sizes(std::initializer_list<std::size_t> full,
+                               std::initializer_list<std::size_t> quick_sizes) {
   if (!forced_sizes.empty()) return forced_sizes;
   return quick_mode ? std::vector<std::size_t>(quick_sizes) : std::vector<std::size_t>(full);
 }
@@ -160,7 +161,10 @@ void memcpy_roofline(benchmark::State& state, std::size_t items, std::size_t byt
   auto& dst = cached_output<std::byte, 1, 1>(bytes);
   std::byte* const to = dst[0].data();
   const std::byte* const from = src[0].data();
-  auto copy = [&] { run_split(threads, bytes, [&](std::size_t b, std::size_t e) { std::memcpy(to + b, from + b, e - b); }); };
+  auto copy = [&] {
+    run_split(threads, bytes,
+              [&](std::size_t begin, std::size_t end) { std::memcpy(to + begin, from + begin, end - begin); });
+  };
   copy();
   for (auto _ : state) {
     copy();

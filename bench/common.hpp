@@ -63,7 +63,8 @@ namespace gimbal_bench {
 // Adds a function that registers benchmarks; main() calls each after parsing flags. Use through
 // GIMBAL_BENCH_REGISTER(fn) at namespace scope in a bench_*.cpp.
 int add_registration(void (*fn)());
-#define GIMBAL_BENCH_REGISTER(fn) [[maybe_unused]] static const int gimbal_bench_registered_##fn = ::gimbal_bench::add_registration(&fn)
+#define GIMBAL_BENCH_REGISTER(fn) \
+  [[maybe_unused]] static const int gimbal_bench_registered_##fn = ::gimbal_bench::add_registration(&fn)
 
 // True when run with --gimbal_quick (tools/bench-report --quick): fewer sizes.
 bool quick();

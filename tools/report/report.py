@@ -136,7 +136,8 @@ def n_label(n):
 
 
 def sort_key(row):
-    impl_rank = ORDER.index(row.impl) if row.impl in ORDER else len(ORDER)
+    base = row.impl.split("-")[0]  # "avx512-nostream" sorts after "avx512"
+    impl_rank = ORDER.index(base) if base in ORDER else len(ORDER)
     return (row.family, row.type, row.threads, row.n, impl_rank, row.impl)
 
 
@@ -162,9 +163,10 @@ def build(context, rows, command=None):
     reps = max((r.repetitions for r in rows), default=1)
     out.append(f"- {reps} repetitions per benchmark; rates are medians; cv = coefficient of variation of items/s "
                "over the repetitions (above a few % the machine was busy: compare ratios, not absolute rates)")
+    threshold = float(context.get("gimbal_stream_threshold_bytes", 0) or 0)
     out.append(f"- gimbal {context.get('gimbal_version', '?')}, active target `{active}`, targets "
                f"`{context.get('gimbal_targets', '?')}`, CPU features `{context.get('gimbal_cpu_features', '?')}`, "
-               f"streaming stores from {si(float(context.get('gimbal_stream_threshold_bytes', 0) or 0), 'B')} of output")
+               f"streaming stores from {si(threshold, 'B')} of output")
     out.append(f"- peers (naive, Eigen, GLM) built with `{context.get('gimbal_bench_peer_flags', '?')}` "
                f"({context.get('gimbal_bench_peers', '?')}); the library is portable and dispatches at run time; "
                "no -ffast-math anywhere")
