@@ -41,21 +41,42 @@ struct scatter_index {
   }
 };
 
+// The lanes of lanes_of<V, C> as an immediate bit mask (bit l = lane l).
 template <class T, class A, int V, int C>
-constexpr auto lane_mask() noexcept {
-  return xsimd::make_batch_bool_constant<batch<T, A>, lanes_of<V, C>>();
+constexpr unsigned lane_bits() noexcept {
+  constexpr std::size_t W = batch<T, A>::size;
+  unsigned bits = 0;
+  for (std::size_t l = 0; l < W; ++l)
+    if (lanes_of<V, C>::get(l, W)) bits |= 1u << l;
+  return bits;
+}
+
+// Lanes in lanes_of<V, C> from `in`, the others from `out`: one immediate blend on AVX (vblendps) and
+// AVX-512 (a constant k-mask). xsimd 8.1's select on a batch_bool_constant builds the AVX-512 mask at
+// run time, which made this kernel compute-bound; SSE2 has no blend, and/andnot/or it is.
+template <class T, class A, int V, int C>
+inline batch<T, A> blend_lanes(batch<T, A> in, batch<T, A> out) noexcept {
+  constexpr unsigned bits = lane_bits<T, A, V, C>();
+  if constexpr (is_avx512<A>) {
+    if constexpr (std::is_same_v<T, float>) return _mm512_mask_blend_ps(static_cast<__mmask16>(bits), out, in);
+    else return _mm512_mask_blend_pd(static_cast<__mmask8>(bits), out, in);
+  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    if constexpr (std::is_same_v<T, float>) return _mm256_blend_ps(out, in, bits);
+    else return _mm256_blend_pd(out, in, bits);
+  } else {
+    return xsimd::select(xsimd::make_batch_bool_constant<batch<T, A>, lanes_of<V, C>>(), in, out);
+  }
 }
 
 template <class T, class A, int C>
 inline batch<T, A> component(batch<T, A> v0, batch<T, A> v1, batch<T, A> v2) noexcept {
-  const batch<T, A> mixed =
-      xsimd::select(lane_mask<T, A, 0, C>(), v0, xsimd::select(lane_mask<T, A, 1, C>(), v1, v2));
+  const batch<T, A> mixed = blend_lanes<T, A, 0, C>(v0, blend_lanes<T, A, 1, C>(v1, v2));
   return xsimd::swizzle(mixed, xsimd::make_batch_constant<batch<index_for<T>, A>, gather_index<C>>());
 }
 
 template <class T, class A, int V>
 inline batch<T, A> interleaved(batch<T, A> sx, batch<T, A> sy, batch<T, A> sz) noexcept {
-  return xsimd::select(lane_mask<T, A, V, 0>(), sx, xsimd::select(lane_mask<T, A, V, 1>(), sy, sz));
+  return blend_lanes<T, A, V, 0>(sx, blend_lanes<T, A, V, 1>(sy, sz));
 }
 
 // W packed points at p (3W elements, any alignment of T) to planes x, y, z.
