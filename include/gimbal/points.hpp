@@ -84,8 +84,8 @@ void transform_soa(const std::array<T, 9>& R, const std::array<std::type_identit
 struct vertex_layout {
   std::size_t stride_bytes = 0;                // bytes from one vertex to the next
   std::size_t position_offset = 0;             // gets R p + t
-  std::optional<std::size_t> normal_offset;    // gets R n
-  std::optional<std::size_t> tangent_offset;   // xyz gets R t_xyz, w stays
+  std::optional<std::size_t> normal_offset = std::nullopt;   // gets R n
+  std::optional<std::size_t> tangent_offset = std::nullopt;  // xyz gets R t_xyz, w stays
 };
 
 // Transforms every vertex of `vertices` in place: position <- R p + t, normal <- R n,

@@ -33,11 +33,14 @@ class soa_buffer {
   static constexpr std::size_t alignment = 64;
 
   soa_buffer() = default;
-  explicit soa_buffer(std::size_t n) : size_(n), stride_(padded(n)) {
-    if (n != 0 && stride_ > static_cast<std::size_t>(-1) / sizeof(T) / Planes)
-      throw std::length_error("gimbal::soa_buffer: size too large");
-    if (n != 0)
-      data_ = static_cast<T*>(::operator new(stride_ * Planes * sizeof(T), std::align_val_t{alignment}));
+  explicit soa_buffer(std::size_t n) {
+    if (n == 0) return;
+    // The largest n whose padded planes still fit in a size_t of bytes (with room for padding).
+    constexpr std::size_t max_elements = (static_cast<std::size_t>(-1) / Planes - 2 * page) / sizeof(T);
+    if (n > max_elements) throw std::length_error("gimbal::soa_buffer: size too large");
+    stride_ = padded(n);
+    data_ = static_cast<T*>(::operator new(stride_ * Planes * sizeof(T), std::align_val_t{alignment}));
+    size_ = n;
   }
   soa_buffer(soa_buffer&& other) noexcept
       : data_(std::exchange(other.data_, nullptr)),
@@ -59,24 +62,33 @@ class soa_buffer {
   std::size_t size() const noexcept { return size_; }
   static constexpr std::size_t plane_count() noexcept { return Planes; }
 
-  std::span<T> operator[](std::size_t plane) noexcept { return {data_ + plane * stride_, size_}; }
-  std::span<const T> operator[](std::size_t plane) const noexcept { return {data_ + plane * stride_, size_}; }
+  std::span<T> operator[](std::size_t plane) noexcept { return {data_ ? data_ + plane * stride_ : data_, size_}; }
+  std::span<const T> operator[](std::size_t plane) const noexcept {
+    return {data_ ? data_ + plane * stride_ : data_, size_};
+  }
 
   // All planes as spans, e.g. to pass a soa_buffer<float, 9> as matrix_planes<float>.
   std::array<std::span<T>, Planes> planes() noexcept { return make<T>(*this); }
   std::array<std::span<const T>, Planes> planes() const noexcept { return make<const T>(*this); }
 
  private:
-  // Planes are a whole number of cache lines apart, plus one line: planes exactly a multiple of
-  // 4 KiB apart would alias in the L1 cache and in the store buffer's 4K-aliasing check.
+  static constexpr std::size_t page = 4096;
+  // Planes are a whole number of cache lines apart, and no two of them a multiple of 4 KiB apart:
+  // those would alias in the L1 cache and in the store buffer's 4K-aliasing check. The smallest
+  // such stride from the rounded-up size: at most a few lines more.
   static constexpr std::size_t padded(std::size_t n) noexcept {
-    constexpr std::size_t per_line = alignment / sizeof(T);
-    return (n + per_line - 1) / per_line * per_line + per_line;
+    std::size_t bytes = (n * sizeof(T) + alignment - 1) / alignment * alignment;
+    for (;;) {
+      bool aliases = false;
+      for (std::size_t j = 1; j < Planes; ++j) aliases = aliases || (j * bytes) % page == 0;
+      if (!aliases) return bytes / sizeof(T);
+      bytes += alignment;
+    }
   }
   template <class U, class Self>
   static std::array<std::span<U>, Planes> make(Self& self) noexcept {
     std::array<std::span<U>, Planes> out;
-    for (std::size_t p = 0; p < Planes; ++p) out[p] = std::span<U>(self.data_ + p * self.stride_, self.size_);
+    for (std::size_t p = 0; p < Planes; ++p) out[p] = self[p];
     return out;
   }
   void release() noexcept {

@@ -144,7 +144,7 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
         compose_matrix<T, A, Seq>(B::load_unaligned(a + i), B::load_unaligned(b + i), B::load_unaligned(c + i), m);
         for (int e = 0; e < 9; ++e) store_stream<T, A>(out[e] + i, m[e]);
       }
-      stream_fence();
+      stream_fence<A>();
     }
   }
   for (; i + W <= n; i += W) {

@@ -271,7 +271,7 @@ void run(const Points& points, const Rotation& rotation, std::size_t n, bool str
       i = std::min(head, n);
       if (i) padded(0, i);
       for (; i + W <= n; i += W) whole(i, std::true_type{});
-      stream_fence();
+      stream_fence<A>();
     }
   }
   for (; i + W <= n; i += W) whole(i, std::false_type{});

@@ -122,7 +122,7 @@ void instance_matrices(const T* a, const T* b, const T* c, const T* translation,
       i = std::min(head, n);
       if (i) padded(0, i);
       for (; i + W <= n; i += W) whole(i, true);
-      stream_fence();
+      stream_fence<A>();
     }
   }
   for (; i + W <= n; i += W) whole(i, false);

@@ -104,6 +104,9 @@ inline void store_stream(T* p, batch<T, A> v) noexcept {
 }
 
 // Makes streaming stores visible to other threads (and ordered before later normal stores).
-inline void stream_fence() noexcept { _mm_sfence(); }
+template <class A>
+inline void stream_fence() noexcept {
+  _mm_sfence();
+}
 
 }  // namespace gimbal::kernels
