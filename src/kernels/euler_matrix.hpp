@@ -76,10 +76,13 @@ inline void signed_matrix(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, batch<
 template <class T, class A, class Seq>
 [[gnu::noinline]] void compose_matrix_slow(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
   using B = batch<T, A>;
+  // The same reduction as compose_matrix's fast path, so a lane's bits do not depend on whether a
+  // neighbour sent the batch here.
+  constexpr bool coarse = std::is_same_v<T, float>;
   B sa, ca, sb, cb, sc, cc;
-  sincos<T, A>(a, sa, ca);
-  sincos<T, A>(b, sb, cb);
-  sincos<T, A>(c, sc, cc);
+  sincos<T, A, coarse>(a, sa, ca);
+  sincos<T, A, coarse>(b, sb, cb);
+  sincos<T, A, coarse>(c, sc, cc);
   signed_matrix<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
   const auto bad = is_nan<T, A>(sa + sb + sc);
   const B nan(std::numeric_limits<T>::quiet_NaN());
@@ -97,7 +100,7 @@ inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T,
   B ra, rb, rc, sa, ca, sb, cb, sc, cc;
   batch<int_for<T>, A> qa, qb, qc;
   // Odd permutations negate the sines; reduce_fast folds that into the quadrant for free.
-  constexpr bool coarse = std::is_same_v<T, float>;
+  constexpr bool coarse = std::is_same_v<T, float>;  // see compose_matrix_slow
   reduce_fast<T, A, Seq::odd, coarse>(a, ra, qa);
   reduce_fast<T, A, Seq::odd, coarse>(b, rb, qb);
   reduce_fast<T, A, Seq::odd, coarse>(c, rc, qc);

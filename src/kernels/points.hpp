@@ -12,8 +12,9 @@
 // out == in is allowed everywhere: every batch is loaded before any of its outputs is stored.
 //
 // Non-finite inputs: a NaN or +-Inf in a point (or in its matrix, or its angles) makes the three
-// outputs of that point NaN and nothing else. The check is x*0 + y*0 + z*0, which is 0 for finite
-// lanes and NaN otherwise; the NaN replacement runs only in batches where some lane needs it.
+// outputs of that point NaN and nothing else. The check compares magnitudes quietly (no FE_INVALID
+// on NaN) before any arithmetic; in the rare batches with a bad lane, that lane's inputs are zeroed
+// first (so that Inf * 0 or Inf - Inf never raise FE_INVALID) and its outputs set to NaN after.
 #pragma once
 
 #include <algorithm>
@@ -32,23 +33,31 @@ namespace gimbal::kernels::points {
 
 inline constexpr std::size_t no_alignment = static_cast<std::size_t>(-1);
 
-// 0 in lanes where every value is finite, NaN where one is not.
+// Lanes where x is finite, found without raising FE_INVALID.
 template <class T, class A>
-inline batch<T, A> finite_probe(batch<T, A> x, batch<T, A> y, batch<T, A> z) noexcept {
-  const batch<T, A> zero(T(0));
-  return fmadd(x, zero, fmadd(y, zero, z * zero));
+inline auto finite_lanes(batch<T, A> x) noexcept {
+  return quiet_abs_le<T, A>(x, std::numeric_limits<T>::max());
 }
 
-// NaN in all three outputs of the lanes where probe is NaN.
+// Lanes where x, y and z are all finite.
 template <class T, class A>
-inline void poison(batch<T, A> probe, batch<T, A>& x, batch<T, A>& y, batch<T, A>& z) noexcept {
-  const auto bad = xsimd::isnan(probe);  // not probe != probe: xsimd 8.1 compares ordered on AVX
-  if (xsimd::any(bad)) [[unlikely]] {
-    const batch<T, A> nan(std::numeric_limits<T>::quiet_NaN());
-    x = xsimd::select(bad, nan, x);
-    y = xsimd::select(bad, nan, y);
-    z = xsimd::select(bad, nan, z);
-  }
+inline auto finite_probe(batch<T, A> x, batch<T, A> y, batch<T, A> z) noexcept {
+  return finite_lanes<T, A>(x) && finite_lanes<T, A>(y) && finite_lanes<T, A>(z);
+}
+
+// Zero in the lanes that are not ok, so that the arithmetic on them raises nothing.
+template <class T, class A, class Mask>
+inline void scrub(const Mask& ok, batch<T, A>& v) noexcept {
+  v = xsimd::select(ok, v, batch<T, A>(T(0)));
+}
+
+// NaN in all three outputs of the lanes that are not ok.
+template <class T, class A, class Mask>
+inline void poison(const Mask& ok, batch<T, A>& x, batch<T, A>& y, batch<T, A>& z) noexcept {
+  const batch<T, A> nan(std::numeric_limits<T>::quiet_NaN());
+  x = xsimd::select(ok, x, nan);
+  y = xsimd::select(ok, y, nan);
+  z = xsimd::select(ok, z, nan);
 }
 
 // (x, y, z) <- m (x, y, z) (+ t): each output one product and two fused multiply-adds (or three
@@ -173,9 +182,14 @@ struct fixed_rotation {
     for (int k = 0; k < 3; ++k) t[k] = B(rigid[9 + k]);
   }
   void apply(std::size_t, B& x, B& y, B& z) const noexcept {
-    const B probe = finite_probe<T, A>(x, y, z);
+    const auto ok = finite_probe<T, A>(x, y, z);
+    if (xsimd::all(ok)) [[likely]] {
+      multiply<T, A, Translate>(m, t, x, y, z);
+      return;
+    }
+    scrub<T, A>(ok, x), scrub<T, A>(ok, y), scrub<T, A>(ok, z);
     multiply<T, A, Translate>(m, t, x, y, z);
-    poison<T, A>(probe, x, y, z);
+    poison<T, A>(ok, x, y, z);
   }
   struct local {};
   const fixed_rotation& padded(local&, std::size_t, std::size_t) const noexcept { return *this; }
@@ -190,13 +204,19 @@ struct each_matrix {
 
   void apply(std::size_t i, B& x, B& y, B& z) const noexcept {
     B m[9];
-    B probe = finite_probe<T, A>(x, y, z);
+    auto ok = finite_probe<T, A>(x, y, z);
     for (int e = 0; e < 9; ++e) {
       m[e] = B::load_unaligned(planes[e] + i);
-      probe = fmadd(m[e], B(T(0)), probe);
+      ok = ok && finite_lanes<T, A>(m[e]);
     }
+    if (xsimd::all(ok)) [[likely]] {
+      multiply<T, A, false>(m, nullptr, x, y, z);
+      return;
+    }
+    scrub<T, A>(ok, x), scrub<T, A>(ok, y), scrub<T, A>(ok, z);
+    for (auto& e : m) scrub<T, A>(ok, e);
     multiply<T, A, false>(m, nullptr, x, y, z);
-    poison<T, A>(probe, x, y, z);
+    poison<T, A>(ok, x, y, z);
   }
   struct local {
     alignas(64) T planes[9][W];
@@ -222,11 +242,18 @@ struct each_euler {
   const T* c;
 
   void apply(std::size_t i, B& x, B& y, B& z) const noexcept {
-    const B probe = finite_probe<T, A>(x, y, z);
+    const B va = B::load_unaligned(a + i), vb = B::load_unaligned(b + i), vc = B::load_unaligned(c + i);
     B m[9];  // all NaN for a non-finite angle
-    compose_matrix<T, A, Seq>(B::load_unaligned(a + i), B::load_unaligned(b + i), B::load_unaligned(c + i), m);
+    compose_matrix<T, A, Seq>(va, vb, vc, m);
+    const auto ok = finite_probe<T, A>(x, y, z) && finite_probe<T, A>(va, vb, vc);
+    if (xsimd::all(ok)) [[likely]] {
+      multiply<T, A, false>(m, nullptr, x, y, z);
+      return;
+    }
+    scrub<T, A>(ok, x), scrub<T, A>(ok, y), scrub<T, A>(ok, z);
+    for (auto& e : m) scrub<T, A>(ok, e);
     multiply<T, A, false>(m, nullptr, x, y, z);
-    poison<T, A>(probe, x, y, z);
+    poison<T, A>(ok, x, y, z);
   }
   struct local {
     alignas(64) T angles[3][W];

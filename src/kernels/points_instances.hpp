@@ -40,26 +40,32 @@ void instance_block(const T* la, const T* lb, const T* lc, const T* lt, const T*
   constexpr std::size_t R = Record::size;
   B m[9];
   compose_matrix<T, A, Seq>(B::load_unaligned(la), B::load_unaligned(lb), B::load_unaligned(lc), m);
+  // Scales are checked (quietly) before they multiply m: a lane with an infinite scale gets a zero
+  // one, so that 0 * Inf never raises FE_INVALID, and is made NaN below.
+  auto ok = typename B::batch_bool_type(true);
   if (scale_components == 1) {
-    const B s = B::load_unaligned(ls);
+    B s = B::load_unaligned(ls);
+    ok = points::finite_lanes<T, A>(s);
+    points::scrub<T, A>(ok, s);
     for (auto& e : m) e = e * s;
   } else if (scale_components == 3) {
     B s[3];
     xyz::load<T, A>(ls, s[0], s[1], s[2]);
+    ok = points::finite_probe<T, A>(s[0], s[1], s[2]);
+    for (auto& v : s) points::scrub<T, A>(ok, v);
     for (int row = 0; row < 3; ++row)
       for (int col = 0; col < 3; ++col) m[3 * row + col] = m[3 * row + col] * s[col];
   }
   B t[3] = {B(T(0)), B(T(0)), B(T(0))};
   if (lt) xyz::load<T, A>(lt, t[0], t[1], t[2]);
   // A non-finite angle already made m NaN; a non-finite translation or scale makes the whole
-  // instance NaN as well (finite_probe of m is NaN wherever an entry is).
-  B probe = finite_probe<T, A>(t[0], t[1], t[2]);
-  for (const auto& e : m) probe = fmadd(e, B(T(0)), probe);
-  const auto bad = xsimd::isnan(probe);  // not probe != probe: xsimd 8.1 compares ordered on AVX
-  if (xsimd::any(bad)) [[unlikely]] {
+  // instance NaN as well.
+  ok = ok && points::finite_probe<T, A>(t[0], t[1], t[2]);
+  for (const auto& e : m) ok = ok && points::finite_lanes<T, A>(e);
+  if (!xsimd::all(ok)) [[unlikely]] {
     const B nan(std::numeric_limits<T>::quiet_NaN());
-    for (auto& e : m) e = xsimd::select(bad, nan, e);
-    for (auto& e : t) e = xsimd::select(bad, nan, e);
+    for (auto& e : m) e = xsimd::select(ok, e, nan);
+    for (auto& e : t) e = xsimd::select(ok, e, nan);
   }
   alignas(64) T planes[R][W];
   for (std::size_t row = 0; row < 3; ++row) {

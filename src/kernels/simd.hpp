@@ -6,6 +6,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -61,6 +62,41 @@ inline batch<T, A> fnmadd(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept 
 template <class T, class A>
 inline auto is_nan(batch<T, A> x) noexcept {
   return !(x == x);
+}
+
+// Lanes with |x| <= limit (false for NaN), without raising FE_INVALID on NaN: AVX's
+// _CMP_LE_OQ is quiet, but SSE2's cmpleps signals on any NaN, so SSE2 compares the bit patterns
+// as integers (non-negative floats order like their bits; NaN's are above every number's).
+// For double, SSE2 has no 64-bit integer compare: the high words decide, which admits |x| up to
+// limit * (1 + 2^-20) (callers' limits leave room for that).
+template <class T, class A>
+inline auto quiet_abs_le(batch<T, A> x, T limit) noexcept {
+  using B = batch<T, A>;
+  if constexpr (is_avx512<A> || std::is_base_of_v<xsimd::avx, A>) {
+    return xsimd::abs(x) <= B(limit);
+  } else {
+    using word = std::int32_t;
+    const __m128i bits = xsimd::bitwise_cast<batch<word, A>>(x);
+    const __m128i magnitude = _mm_and_si128(bits, _mm_set1_epi32(0x7fffffff));
+    __m128i above;
+    if constexpr (std::is_same_v<T, float>) {
+      above = _mm_cmpgt_epi32(magnitude, _mm_set1_epi32(std::bit_cast<word>(limit)));
+    } else {
+      const auto limit_high = static_cast<word>(std::bit_cast<std::uint64_t>(limit) >> 32);
+      const __m128i high = _mm_shuffle_epi32(magnitude, _MM_SHUFFLE(3, 3, 1, 1));
+      above = _mm_cmpgt_epi32(high, _mm_set1_epi32(limit_high));
+    }
+    const __m128i ok = _mm_xor_si128(above, _mm_set1_epi32(-1));
+    return typename B::batch_bool_type(static_cast<typename B::register_type>(xsimd::bitwise_cast<B>(batch<word, A>(ok))));
+  }
+}
+
+// The same for one value, with integer compares (relational float compares signal on NaN).
+template <class T>
+inline bool quiet_abs_le(T x, T limit) noexcept {
+  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+  constexpr U magnitude_mask = ~U(0) >> 1;
+  return (std::bit_cast<U>(x) & magnitude_mask) <= std::bit_cast<U>(limit);
 }
 
 // Bitwise select on full-width lane masks (all ones / all zeros): m ? x : y.

@@ -64,20 +64,22 @@ inline batch<T, A> horner(batch<T, A> z, const T (&coef)[N]) noexcept {
   return acc;
 }
 
-// The out-of-line part of sincos: replaces r and the quadrant of every lane beyond fast_limit by
-// the exact reduction. Kept out of the hot loop.
-template <class T, class A>
-[[gnu::noinline, gnu::cold]] void reduce_large_lanes(batch<T, A> x, batch<T, A>& r,
+// The out-of-line part of sincos: replaces r and the quadrant of every lane outside the fast range
+// (the same mask the caller branched on, so a lane's path never depends on how it is recomputed)
+// by the exact reduction. Kept out of the hot loop.
+template <class T, class A, class Mask>
+[[gnu::noinline, gnu::cold]] void reduce_large_lanes(batch<T, A> x, Mask fast, batch<T, A>& r,
                                                      batch<int_for<T>, A>& quadrant) noexcept {
   constexpr std::size_t W = batch<T, A>::size;
   alignas(64) T xs[W], rs[W];
-  alignas(64) int_for<T> qs[W];
+  alignas(64) int_for<T> qs[W], fs[W];
   x.store_aligned(xs);
   r.store_aligned(rs);
   quadrant.store_aligned(qs);
-  constexpr T limit = sincos_constants<T>::fast_limit;
+  xsimd::bitwise_cast<batch<int_for<T>, A>>(xsimd::select(fast, batch<T, A>(T(-0.0)), batch<T, A>(T(0))))
+      .store_aligned(fs);
   for (std::size_t i = 0; i < W; ++i) {
-    if (!(xs[i] <= limit && xs[i] >= -limit)) {  // huge, +-Inf and NaN (which gets a NaN r)
+    if (fs[i] == 0) {  // huge, +-Inf and NaN (which gets a NaN r)
       const detail::reduced_angle red = detail::reduce_half_pi(static_cast<double>(xs[i]));
       rs[i] = static_cast<T>(red.r);
       qs[i] = red.quadrant;
@@ -90,7 +92,7 @@ template <class T, class A>
 // True for lanes the fast path handles: |x| <= fast_limit (false for NaN and +-Inf too).
 template <class T, class A>
 inline auto in_fast_range(batch<T, A> x) noexcept {
-  return xsimd::abs(x) <= batch<T, A>(sincos_constants<T>::fast_limit);
+  return quiet_abs_le<T, A>(x, sincos_constants<T>::fast_limit);
 }
 
 // Step 1-2: r and the quadrant (in the low bits of an integer batch), valid where in_fast_range.
@@ -147,19 +149,20 @@ inline void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A> quadrant, ba
 }
 
 // The whole sincos for any input: the fast path, plus the exact reduction for the lanes outside it.
-template <class T, class A>
+// AbsoluteOnly as in reduce_fast (callers that use it must use it on every path of a lane).
+template <class T, class A, bool AbsoluteOnly = false>
 inline void sincos(batch<T, A> x, batch<T, A>& sin_out, batch<T, A>& cos_out) noexcept {
   using B = batch<T, A>;
   B r;
   batch<int_for<T>, A> quadrant;
   const auto fast = in_fast_range<T, A>(x);
   if (xsimd::all(fast)) [[likely]] {
-    reduce_fast<T, A>(x, r, quadrant);
+    reduce_fast<T, A, false, AbsoluteOnly>(x, r, quadrant);
   } else {
     // Lanes outside the range (huge, +-Inf, NaN) enter the fast path's arithmetic as 0, so that
     // Inf - Inf never raises FE_INVALID; then the exact reduction replaces them.
-    reduce_fast<T, A>(xsimd::select(fast, x, B(T(0))), r, quadrant);
-    reduce_large_lanes<T, A>(x, r, quadrant);
+    reduce_fast<T, A, false, AbsoluteOnly>(xsimd::select(fast, x, B(T(0))), r, quadrant);
+    reduce_large_lanes<T, A>(x, fast, r, quadrant);
   }
   sincos_from_reduced<T, A>(r, quadrant, sin_out, cos_out);
 }

@@ -1,6 +1,7 @@
 // The scalar target: every element through the double-precision reference, rounded to T. Slow and
 // simple: a baseline to compare the SIMD targets with, and a fallback when debugging them.
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "../kernels/points_scalar.hpp"
@@ -24,6 +25,10 @@ void euler_to_matrix_scalar(const T* a, const T* b, const T* c, T* const* out, s
 template <class T>
 void sincos_scalar(const T* x, T* sin_out, T* cos_out, std::size_t n) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) {  // std::sin(+-Inf) raises FE_INVALID
+      sin_out[i] = cos_out[i] = std::numeric_limits<T>::quiet_NaN();
+      continue;
+    }
     sin_out[i] = static_cast<T>(std::sin(static_cast<double>(x[i])));
     cos_out[i] = static_cast<T>(std::cos(static_cast<double>(x[i])));
   }
