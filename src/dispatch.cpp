@@ -93,7 +93,12 @@ const detail::kernel_table& active_table() {
   return *active.load(std::memory_order_acquire);
 }
 
-constexpr std::size_t initial_stream_threshold = std::size_t{64} << 20;
+// Streaming stores are off by default: on the machine gimbal is tuned on (a Zen 5 class VM) they
+// made euler_to_matrix slower at every size measured, 10^7 float orientations included (one
+// thread 284 vs 461 M/s, two threads 263 vs 446 M/s; bench rows matrix/*/avx512-stream vs
+// -nostream), although a bare store loop streams faster there. Where they pay, turn them on with
+// set_stream_threshold_bytes() or GIMBAL_STREAM_MIN_BYTES (e.g. 64 MiB).
+constexpr std::size_t initial_stream_threshold = static_cast<std::size_t>(-1);
 std::atomic<std::size_t> stream_threshold{0};
 std::once_flag stream_once;
 

@@ -55,8 +55,10 @@ simd_target parse_target(std::string_view name);
 // "sse2 avx avx2 fma avx512f avx512cd avx512dq avx512bw avx512vl".
 std::string_view cpu_features();
 
-// Process-wide default for exec::streaming_min_bytes (initially 64 MiB, or GIMBAL_STREAM_MIN_BYTES
-// if set in the environment at the first call). Thread-safe.
+// Process-wide default for exec::streaming_min_bytes: initially SIZE_MAX (never stream: measured
+// slower for these kernels on the Zen 5 class machine gimbal is tuned on, see README), or
+// GIMBAL_STREAM_MIN_BYTES if set in the environment at the first call (a plain decimal byte count;
+// anything else is ignored). Thread-safe.
 std::size_t stream_threshold_bytes() noexcept;
 void set_stream_threshold_bytes(std::size_t bytes) noexcept;
 
