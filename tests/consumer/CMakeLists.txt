@@ -11,5 +11,6 @@ add_test(NAME consumer_find_package
                  "-DGENERATOR=${CMAKE_GENERATOR}"
                  "-DBUILD_TYPE=$<CONFIG>"
                  "-DEXPECTED_VERSION=${PROJECT_VERSION}"
+                 "-DREADME=${PROJECT_SOURCE_DIR}/README.md"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)

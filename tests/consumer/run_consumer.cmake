@@ -31,11 +31,23 @@ foreach(header ${headers})
   endif()
 endforeach()
 
+# The README's usage example (its first ```cpp block) is built and run too, so that it cannot rot.
+file(READ ${README} readme)
+string(FIND "${readme}" "```cpp\n" example_begin)
+if(example_begin EQUAL -1)
+  message(FATAL_ERROR "consumer test: no ```cpp block in ${README}")
+endif()
+math(EXPR example_begin "${example_begin} + 7")
+string(SUBSTRING "${readme}" ${example_begin} -1 example)
+string(FIND "${example}" "```" example_end)
+string(SUBSTRING "${example}" 0 ${example_end} example)
+file(WRITE ${WORK_DIR}/readme_example.cpp "${example}")
+
 # 2. Configure and build the consumer against the prefix only (no package registry, no build tree).
 run(configure ${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
     -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${prefix}
     -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DGIMBAL_EXPECTED_PREFIX=${prefix}
-    -DGIMBAL_EXPECTED_VERSION=${EXPECTED_VERSION})
+    -DGIMBAL_EXPECTED_VERSION=${EXPECTED_VERSION} -DGIMBAL_README_EXAMPLE=${WORK_DIR}/readme_example.cpp)
 run(build ${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${BUILD_TYPE})
 
 # 3. Run it and check its output.
@@ -54,3 +66,15 @@ if(NOT last_output MATCHES "consumer ok\n")
   message(FATAL_ERROR "consumer test: the consumer did not finish:\n${last_output}")
 endif()
 message(STATUS "consumer output:\n${last_output}")
+
+find_program(readme_example NAMES readme_example PATHS ${WORK_DIR}/build ${WORK_DIR}/build/${BUILD_TYPE}
+             NO_DEFAULT_PATH)
+if(NOT readme_example)
+  message(FATAL_ERROR "consumer test: the README example was not built")
+endif()
+run(readme_example ${readme_example})
+# yaw 1, pitch -0.2, roll 0.3: R(0,1) = cos(1) sin(-0.2) sin(0.3) - sin(1) cos(0.3) = -0.835610...
+if(NOT last_output MATCHES "R\\(0,1\\) of the second: -0\\.8356[01][0-9]* on (sse2|avx2|avx512|scalar)\n")
+  message(FATAL_ERROR "consumer test: the README example printed something else:\n${last_output}")
+endif()
+message(STATUS "README example output:\n${last_output}")

@@ -17,3 +17,8 @@ endif()
 
 add_executable(app main.cpp)
 target_link_libraries(app PRIVATE gimbal::gimbal)
+
+if(GIMBAL_README_EXAMPLE)
+  add_executable(readme_example ${GIMBAL_README_EXAMPLE})
+  target_link_libraries(readme_example PRIVATE gimbal::gimbal)
+endif()
