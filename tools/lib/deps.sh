@@ -1,7 +1,8 @@
 # Package lists for tools/check and tools/bench-report, and the code that installs them.
 # Sourced, not run.
 
-gimbal_packages_build=(cmake g++ make libxsimd-dev libtbb-dev libgtest-dev)
+# python3: the CLI and ODR tests are Python scripts (stdlib only).
+gimbal_packages_build=(cmake g++ make libxsimd-dev libtbb-dev libgtest-dev python3)
 gimbal_packages_bench=(libbenchmark-dev libeigen3-dev libglm-dev python3)
 # tools/check --fuzz: libFuzzer needs clang; the sanitizer runtimes come with libclang-rt.
 gimbal_packages_fuzz=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
@@ -38,21 +39,29 @@ gimbal_require_packages() {
 # gimbal_build_tbb_tsan PREFIX: installs into PREFIX a oneTBB built with -fsanitize=thread, from
 # Debian's source package of the installed libtbb-dev (same version, so headers and library agree).
 # Kept between runs: does nothing when PREFIX already holds it. apt-get runs on a private state
-# folder (a deb-src list of its own), so the machine's apt configuration is not touched.
+# folder (the machine's sources with deb-src added), so the machine's apt configuration is not touched.
 gimbal_build_tbb_tsan() {
   local prefix=$1
   [ -f "$prefix/.gimbal-tbb-tsan-done" ] && return 0
-  local version work src_list
+  local version work
   version=$(dpkg-query -W -f='${Version}' libtbb-dev)
   work=$(mktemp -d)
-  src_list="deb-src [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg] http://deb.debian.org/debian"
-  local codename
-  codename=$(. /etc/os-release && echo "${VERSION_CODENAME:-bookworm}")
-  mkdir -p "$work/lists/partial" "$work/src"
-  printf '%s %s main\n%s %s-updates main\n' "$src_list" "$codename" "$src_list" "$codename" >"$work/sources.list"
-  printf 'deb-src [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg] http://deb.debian.org/debian-security %s-security main\n' \
-    "$codename" >>"$work/sources.list"
-  local apt_opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=$work/none"
+  mkdir -p "$work/lists/partial" "$work/src" "$work/parts"
+  # The machine's own Debian sources, with source packages enabled: deb822 files get deb-src next
+  # to deb, one-line lists a deb-src copy of each deb line. Nothing outside $work is changed.
+  local f
+  for f in /etc/apt/sources.list.d/*.sources; do
+    if [ -f "$f" ]; then
+      sed -E 's/^Types:[[:space:]]*deb[[:space:]]*$/Types: deb deb-src/' "$f" >"$work/parts/$(basename "$f")"
+    fi
+  done
+  for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list; do
+    if [ -f "$f" ]; then
+      sed -nE 's/^deb([[:space:]])/deb-src\1/p' "$f" >"$work/parts/$(basename "$f").list"
+    fi
+  done
+  : >"$work/sources.list"
+  local apt_opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=$work/parts"
                   -o "Dir::State::Lists=$work/lists" -o "Dir::Cache=$work/cache" -o "APT::Sandbox::User=root")
   echo "building oneTBB $version with -fsanitize=thread into $prefix (once)" >&2
   apt-get "${apt_opts[@]}" update -qq >/dev/null
