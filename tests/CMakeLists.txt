@@ -24,7 +24,7 @@ foreach(value scalar sse2 avx2 avx512 auto empty bogus)
 endforeach()
 
 # Areas with their own build rules (CLI, fuzzers, accuracy, consumer) add them in their folder.
-foreach(area cli consumer accuracy fuzz soak)
+foreach(area cli consumer accuracy fuzz soak odr)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
