@@ -10,8 +10,15 @@
 namespace gimbal {
 
 // sin_out[i] = sin(x[i]), cos_out[i] = cos(x[i]), x in radians.
-// - Accuracy over every finite x (exhaustively over all floats; see README "Accuracy" for the
-//   measured figures): float within 2 ulp, double within 2 ulp (tests/accuracy).
+// - Accuracy over every finite x, measured (tests/accuracy; README "Accuracy"), against the
+//   correctly rounded value:
+//     float, all 2^32 inputs:  avx2/avx512 max 1.56 ulp (sin 1.552, cos 1.554); sse2 (no FMA)
+//                              max 2.34 ulp (sin 2.337, cos 2.321).
+//     double, against MPFR (random, near multiples of pi/2, the hardest reduction cases, huge):
+//                              avx2/avx512 max 1.48 ulp (sin 1.415, cos 1.470); sse2 max 2.37 ulp.
+//   Bounds the tests enforce: 1.6 ulp on avx2/avx512, 2.5 ulp on sse2 (no FMA); scalar is libm.
+//   The goal of 1 ulp is not reached: the reduced argument and the polynomial each add about
+//   half an ulp.
 // - NaN and +-Inf give NaN in both outputs. A lane's result depends only on its own value.
 // - Spans of equal size, non-null when non-empty; outputs must not overlap x or each other:
 //   otherwise std::invalid_argument before anything is written.

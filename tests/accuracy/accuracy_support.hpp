@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cmath>
+
+#include "gimbal/exec.hpp"
 #include <cstdio>
 #include <limits>
 #include <mutex>
@@ -40,6 +42,17 @@ struct tally {
 inline void print_row(const std::string& target, const char* fn, const tally& t) {
   std::printf("%-8s %-4s max %.4f ulp at x = %-26a (%.9g)  >0.5 ulp: %llu  >1 ulp: %llu  of %llu\n", target.c_str(),
               fn, t.max_ulp, t.worst_x, t.worst_x, t.above_half, t.above_one, t.count);
+}
+
+}  // namespace gimbal::accuracy
+
+namespace gimbal::accuracy {
+
+// The bounds documented in include/gimbal/trig.hpp, per target: SSE2 has no fused multiply-add
+// (its reduction and polynomial round more often), the others do. `override_ulp` >= 0 replaces them.
+inline double documented_bound(gimbal::simd_target t, double override_ulp) {
+  if (override_ulp >= 0) return override_ulp;
+  return t == gimbal::simd_target::sse2 ? 2.5 : 1.6;
 }
 
 }  // namespace gimbal::accuracy

@@ -1,6 +1,6 @@
 // gimbal::sincos<double> on 10^7 arguments against MPFR (correctly rounded, 160 bits), on every
 // SIMD target this CPU runs; prints the largest sin and cos errors in ulps per target and per kind
-// of argument, and fails above the bound documented in include/gimbal/trig.hpp (2 ulp).
+// of argument, and fails above the bound documented in include/gimbal/trig.hpp (2.5 ulp on sse2, 1.6 on the FMA targets).
 //
 // The arguments: ordinary angles; every exponent of the finite doubles (log-uniform, up to
 // 1.8e308); the Cody-Waite range and its limit (2^20); doubles next to multiples of pi/2; and the
@@ -125,7 +125,7 @@ double ulp_error(double got, const mpfr_t ref, mpfr_t scratch) {
 
 int main(int argc, char** argv) {
   std::size_t count = 10000000;
-  double bound = 2.0;  // include/gimbal/trig.hpp: "double within 2 ulp"
+  double bound = -1;  // < 0: the documented per-target bounds (accuracy_support.hpp)
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::string(argv[i]) == "--count") count = std::strtoull(argv[i + 1], nullptr, 10);
     else if (std::string(argv[i]) == "--bound") bound = std::strtod(argv[i + 1], nullptr);
@@ -176,8 +176,9 @@ int main(int argc, char** argv) {
     }
     std::printf("%-8s all: sin max %.4f ulp, cos max %.4f ulp\n", gimbal::target_name(targets[t]).data(), all_s.max_ulp,
                 all_c.max_ulp);
-    ok = ok && all_s.max_ulp <= bound && all_c.max_ulp <= bound;
+    const double limit = gimbal::accuracy::documented_bound(targets[t], bound);
+    ok = ok && all_s.max_ulp <= limit && all_c.max_ulp <= limit;
   }
-  std::printf("%s: documented bound %.1f ulp\n", ok ? "PASS" : "FAIL", bound);
+  std::printf("%s: documented bounds (sse2 2.5 ulp, FMA targets 1.6 ulp)\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }

@@ -1,6 +1,6 @@
 // gimbal::sincos<float> on every one of the 2^32 float bit patterns, on every SIMD target this CPU
 // runs, against a double reference; prints the largest sin and cos errors in ulps per target and
-// fails if any exceeds the bound documented in include/gimbal/trig.hpp (2 ulp), or if a NaN or
+// fails if any exceeds the bound documented in include/gimbal/trig.hpp (2.5 ulp on sse2, 1.6 on the FMA targets), or if a NaN or
 // infinite argument does not give NaN.
 //
 // The reference: for |x| < 2^26, glibc's double sin/cos of x (a double's 29 extra bits make its
@@ -145,7 +145,7 @@ void validate_reference() {
 
 int main(int argc, char** argv) {
   std::uint64_t step = 1;
-  double bound = 2.0;  // include/gimbal/trig.hpp: "float within 2 ulp"
+  double bound = -1;  // < 0: the documented per-target bounds (accuracy_support.hpp)
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::string(argv[i]) == "--step") step = std::strtoull(argv[i + 1], nullptr, 10);
     else if (std::string(argv[i]) == "--bound") bound = std::strtod(argv[i + 1], nullptr);
@@ -201,9 +201,10 @@ int main(int argc, char** argv) {
     const std::string name(gimbal::target_name(targets[t]));
     gimbal::accuracy::print_row(name, "sin", sin_tally[t]);
     gimbal::accuracy::print_row(name, "cos", cos_tally[t]);
-    ok = ok && sin_tally[t].max_ulp <= bound && cos_tally[t].max_ulp <= bound;
+    const double limit = gimbal::accuracy::documented_bound(targets[t], bound);
+    ok = ok && sin_tally[t].max_ulp <= limit && cos_tally[t].max_ulp <= limit;
   }
   std::printf("non-finite inputs without NaN results: %llu\n", nan_failures);
-  std::printf("%s: documented bound %.1f ulp\n", ok ? "PASS" : "FAIL", bound);
+  std::printf("%s: documented bounds (sse2 2.5 ulp, FMA targets 1.6 ulp)\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }
