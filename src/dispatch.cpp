@@ -93,12 +93,10 @@ const detail::kernel_table& active_table() {
   return *active.load(std::memory_order_acquire);
 }
 
-// Streaming stores are off by default: on the machine gimbal is tuned on (a Zen 5 class VM) they
-// made euler_to_matrix slower at every size measured, 10^7 float orientations included (one
-// thread 284 vs 461 M/s, two threads 263 vs 446 M/s; bench rows matrix/*/avx512-stream vs
-// -nostream), although a bare store loop streams faster there. Where they pay, turn them on with
-// set_stream_threshold_bytes() or GIMBAL_STREAM_MIN_BYTES (e.g. 64 MiB).
-constexpr std::size_t initial_stream_threshold = static_cast<std::size_t>(-1);
+// The default for the kernels whose streaming pays (points: rotate_packed at 10^7 float points,
+// 2 threads, 0.73 vs 0.61 of the memcpy roofline with and without). euler_to_matrix does not use
+// it: see matrix.cpp.
+constexpr std::size_t initial_stream_threshold = std::size_t{64} << 20;
 std::atomic<std::size_t> stream_threshold{0};
 std::once_flag stream_once;
 

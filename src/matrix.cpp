@@ -38,7 +38,12 @@ void euler_to_matrix(const convention& conv, std::span<const std::type_identity_
   const convention intrinsic = conv.as_intrinsic();
   if (conv.extrinsic()) std::swap(a, c);
   const auto kernel = table.of<T>().euler_to_matrix[detail::sequence_index(intrinsic)];
-  const bool stream = 9 * n * sizeof(T) >= detail::streaming_threshold(options);
+  // Streams only when the call asks for it: with 9 output planes, non-temporal stores made this
+  // kernel slower at every size measured on the machine it is tuned on (N = 10^7 float: one
+  // thread 284 vs 461 M/s, two 263 vs 446; bench rows matrix/*/avx512-stream vs -nostream),
+  // though a bare 9-plane store loop streams faster there.
+  const bool stream = options.streaming_min_bytes != exec::use_default_streaming &&
+                      9 * n * sizeof(T) >= options.streaming_min_bytes;
 
   detail::for_each_chunk(n, options, 2 * detail::chunk_elements, [&](std::size_t begin, std::size_t end) {
     T* planes[9];

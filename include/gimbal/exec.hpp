@@ -26,8 +26,8 @@ struct exec {
   simd_target target = simd_target::automatic;
   // Outputs of at least this many bytes are written with non-temporal (streaming) stores, which
   // bypass the cache: faster when the output does not fit in it, slower when it does.
-  // use_default_streaming means stream_threshold_bytes() (see below); SIZE_MAX never streams,
-  // 0 always does.
+  // use_default_streaming: the kernel's measured default (stream_threshold_bytes() below for the
+  // point kernels; never for euler_to_matrix). SIZE_MAX never streams, 0 always does.
   static constexpr std::size_t use_default_streaming = static_cast<std::size_t>(-2);
   std::size_t streaming_min_bytes = use_default_streaming;
 };
@@ -55,10 +55,10 @@ simd_target parse_target(std::string_view name);
 // "sse2 avx avx2 fma avx512f avx512cd avx512dq avx512bw avx512vl".
 std::string_view cpu_features();
 
-// Process-wide default for exec::streaming_min_bytes: initially SIZE_MAX (never stream: measured
-// slower for these kernels on the Zen 5 class machine gimbal is tuned on, see README), or
-// GIMBAL_STREAM_MIN_BYTES if set in the environment at the first call (a plain decimal byte count;
-// anything else is ignored). Thread-safe.
+// Process-wide default for exec::streaming_min_bytes in the point and instance kernels: initially
+// 64 MiB, or GIMBAL_STREAM_MIN_BYTES if set in the environment at the first call (a plain decimal
+// byte count; anything else is ignored). euler_to_matrix streams only when its exec asks (measured
+// slower with streaming on the machine gimbal is tuned on; see README). Thread-safe.
 std::size_t stream_threshold_bytes() noexcept;
 void set_stream_threshold_bytes(std::size_t bytes) noexcept;
 

@@ -24,7 +24,8 @@ namespace gimbal {
 // - NaN or +-Inf in a[i], b[i] or c[i] makes all 9 entries of matrix i NaN, and no other.
 // - Results are the same bit for bit for every thread count, alignment and position in the batch;
 //   targets differ from each other by at most the bounds above.
-// - exec: threads, target, streaming threshold (see exec.hpp).
+// - exec: threads, target, streaming (see exec.hpp). Non-temporal stores are used only when
+//   exec::streaming_min_bytes asks for them (measured slower for this kernel by default).
 template <real T>
 void euler_to_matrix(const convention& conv, std::span<const std::type_identity_t<T>> a,
                      std::span<const std::type_identity_t<T>> b, std::span<const std::type_identity_t<T>> c,
