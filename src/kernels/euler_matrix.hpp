@@ -41,12 +41,26 @@ inline void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, b
     canon[0] = cb * cc;
     canon[1] = fnmadd(cb, sc, zero);
     canon[2] = sb;
-    canon[3] = fmadd(sa_sb, cc, ca * sc);
-    canon[4] = fnmadd(sa_sb, sc, ca * cc);
     canon[5] = fnmadd(sa, cb, zero);
-    canon[6] = fnmadd(ca_sb, cc, sa * sc);
-    canon[7] = fmadd(ca_sb, sc, sa * cc);
     canon[8] = ca * cb;
+    if constexpr (std::is_same_v<T, float>) {
+      // Rows 1 and 2 are the complex products (ca + i sa_sb)(cc + i sc) = m11 + i m10 and
+      // (sa - i ca_sb)(cc + i sc) = m21 + i m20. Gauss's three-multiplication form, with the sums
+      // cc + sc and sc - cc shared, moves two multiplies to the adder pipes: the FMA pipes bound
+      // this kernel in cache. It costs at most ~4e-7 absolute (|sums| <= 2), inside float's 1e-6;
+      // double keeps the direct form for its 1e-14.
+      const B sum = cc + sc, diff = sc - cc;
+      const B k1 = cc * (ca + sa_sb), k2 = cc * (sa - ca_sb);
+      canon[3] = fmadd(ca, diff, k1);
+      canon[4] = fnmadd(sa_sb, sum, k1);
+      canon[6] = fmadd(sa, diff, k2);
+      canon[7] = fmadd(ca_sb, sum, k2);
+    } else {
+      canon[3] = fmadd(sa_sb, cc, ca * sc);
+      canon[4] = fnmadd(sa_sb, sc, ca * cc);
+      canon[6] = fnmadd(ca_sb, cc, sa * sc);
+      canon[7] = fmadd(ca_sb, sc, sa * cc);
+    }
   } else {  // Rx(a) Ry(b) Rx(c)
     const B sa_cb = sa * cb, ca_cb = ca * cb;
     canon[0] = cb;
