@@ -89,7 +89,76 @@ def validation_seeds(rng):
             write('validation', f'{what}-{case}', out)
 
 
+def points_seeds(rng):
+    # header of fuzz_points.cpp: type, kernel, convention, size, 16 + 16 offsets, threads, matrix mode,
+    # break, 10 poison bytes, instance byte, vertex stride mode/value, position/normal/tangent
+    # mode+value, extra bytes; then 12 values for R and t, then the points, angles, matrices...
+    def head(is_double, kernel, conv, mode, v, matrix_mode=0, brk=0, poison=bytes(10), inst=0,
+             vertex=bytes(9), offsets=None):
+        offs = offsets if offsets is not None else bytes(rng.randrange(256) for _ in range(32))
+        return (bytes([is_double, kernel, conv]) + size(mode, v) + offs + bytes([rng.randrange(4), matrix_mode, brk])
+                + poison + bytes([inst]) + vertex)
+
+    def specials(count, start=0):
+        return b''.join(special((start + i) % SPECIALS) for i in range(count))
+
+    def randoms(count, tags=range(8)):
+        return b''.join(value(rng.choice(tags), rng.getrandbits(64)) for _ in range(count))
+
+    names = ['rotate-packed', 'transform-packed', 'rotate-soa', 'transform-soa', 'each-packed', 'each-soa',
+             'euler-packed', 'euler-soa', 'instances', 'vertices']
+    poison = bytes([3, 1, 0, 0x05, 7, 0, 0x49, 2, 0, 0x8a])
+    for is_double in (0, 1):
+        t = 'd' if is_double else 'f'
+        for kernel in range(is_double, 9, 2) if is_double else range(0, 9, 2):
+            name = names[kernel]
+            # every edge case in the points (and angles, matrices, scales), a rotation, poison
+            write('points', f'{t}-{name}-special', head(is_double, kernel, kernel, 0, SPECIALS, 0, 0, poison, 0x18)
+                  + randoms(12, (0, 1, 2)) + specials(9 * SPECIALS) + specials(12 * SPECIALS, 5))
+            # any finite matrix (3-ulp bound), values of every kind
+            if kernel % 4 < 2: write('points', f'{t}-{name}-general', head(is_double, kernel, rng.randrange(24), 2, 37, 2, 0, poison,
+                                                        rng.randrange(256)) + randoms(12) + randoms(300))
+        for kernel in range(is_double, 9, 2):
+            # threaded / chunk boundaries, and the invalid calls (breaks 1..4, NaN in R)
+            mode, v = ((7, 300), (6, 0x0807))[kernel % 4 // 2]
+            if kernel % 3 == 0: write('points', f'{t}-{names[kernel]}-large', head(is_double, kernel, rng.randrange(24), mode, v, 1)
+                  + randoms(12, (0, 1, 2)) + randoms(100))
+            write('points', f'{t}-{names[kernel]}-break{kernel % 4 + 1}',
+                  head(is_double, kernel, 3, 0, 5, 0, kernel % 4 + 1, poison, 1) + randoms(60))
+        for kernel in (is_double * 3,):
+            write('points', f'{t}-{names[kernel]}-nan-matrix', head(is_double, kernel, 0, 0, 6, 3 | (kernel << 2))
+                  + randoms(60))
+        # vertex layouts: stride mode/value, position, normal, tangent (mode, value), extra
+        sz = 8 if is_double else 4
+        layouts = {
+            'interleaved': bytes([3, 10 * sz + 3, 2, 0, 2, 3 * sz, 2, 6 * sz, 0]),
+            'position-only': bytes([1, 2, 0, 0, 0, 0, 0, 0, 0]),
+            'unaligned-offsets': bytes([3, 10 * sz + 7, 2, 1, 2, 3 * sz + 2, 2, 6 * sz + 5, 0]),
+            'overlap': bytes([3, 12 * sz, 2, 0, 2, 2 * sz, 0, 0, 0]),
+            'too-small': bytes([3, 3 * sz - 1, 0, 0, 0, 0, 0, 0, 0]),
+            'stride-0': bytes([0, 0, 0, 0, 0, 0, 0, 0, 0]),
+            'huge-stride': bytes([2, 1, 0, 0, 0, 0, 0, 0, 0]),
+            'offset-overflow': bytes([3, 48, 6, 3, 0, 0, 0, 0, 0]),
+            'trailing-bytes': bytes([3, 10 * sz, 2, 0, 2, 3 * sz, 2, 6 * sz, 4 * 3]),
+            'tangent-at-end': bytes([3, 7 * sz, 2, 0, 0, 0, 2, 3 * sz, 0]),
+        }
+        for name, layout in layouts.items():
+            if (name in ('interleaved', 'overlap', 'stride-0', 'trailing-bytes')) == bool(is_double):
+                continue  # half of the layouts in float, the other half in double
+            write('points', f'{t}-vertices-{name}', head(is_double, 9, 0, 0, 19, rng.randrange(3), 0, poison, 0, layout)
+                  + randoms(12, (0, 1, 2)) + specials(SPECIALS * 3) + randoms(150))
+        write('points', f'{t}-vertices-break1', head(is_double, 9, 0, 0, 4, 0, 1, vertex=layouts['interleaved'])
+              + randoms(40))
+        write('points', f'{t}-vertices-break3', head(is_double, 9, 0, 0, 4, 0, 3, vertex=layouts['interleaved'])
+              + randoms(40))
+        write('points', f'{t}-vertices-nan-t', head(is_double, 9, 0, 0, 3, 3 | (10 << 2), vertex=layouts['interleaved'])
+              + randoms(40))
+        write('points', f'{t}-vertices-large', head(is_double, 9, 0, 5, 1500, 0, 0, poison, vertex=layouts['interleaved'])
+              + randoms(100))
+
+
 rng = random.Random(20240601)
 euler_seeds(rng)
 sincos_seeds(rng)
 validation_seeds(rng)
+points_seeds(random.Random(20240602))
