@@ -80,7 +80,8 @@ inline void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, b
 template <class T, class A, class Seq>
 inline void signed_matrix(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, batch<T, A> cb, batch<T, A> sc,
                           batch<T, A> cc, batch<T, A> (&m)[9]) noexcept {
-  if constexpr (Seq::odd) matrix_from_sincos<T, A, Seq>(-sa, ca, -sb, cb, -sc, cc, m);
+  if constexpr (Seq::odd)
+    matrix_from_sincos<T, A, Seq>(negate<T, A>(sa), ca, negate<T, A>(sb), cb, negate<T, A>(sc), cc, m);
   else matrix_from_sincos<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
 }
 

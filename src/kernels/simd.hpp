@@ -57,6 +57,13 @@ inline batch<T, A> fnmadd(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept 
   }
 }
 
+// -x by flipping the sign bit. Not xsimd 8.1's unary minus: on AVX-512 it is 0 - x, which gives
+// +0 for x = +0 instead of -0 (and a lane's bits then depended on which path it took).
+template <class T, class A>
+inline batch<T, A> negate(batch<T, A> x) noexcept {
+  return x ^ batch<T, A>(T(-0.0));
+}
+
 // NaN lanes. Not `x != x`: xsimd 8.1 compiles != with _CMP_NEQ_OQ on AVX and AVX-512, which is
 // false for NaN (SSE2's cmpneq is true); == is ordered everywhere, so !(x == x) is right on all.
 template <class T, class A>
