@@ -36,7 +36,7 @@ INSTANTIATE_TEST_SUITE_P(AllTargets, Points, ::testing::ValuesIn(test::supported
 
 template <class T>
 bool same_bits(std::span<const T> x, std::span<const T> y) {
-  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size_bytes()) == 0;
+  return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size_bytes()) == 0);
 }
 
 // rotate_packed / transform_packed: every size and alignment, against the reference; in place gives

@@ -105,7 +105,7 @@ TEST_P(Vertices, TransformMatchesReferenceAndLeavesOtherBytesAlone) {
           std::vector<std::byte> copy = pattern(bytes, 99);
           transform_vertices(R, t, layout, std::span<const std::byte>(buf), std::span<std::byte>(copy), options);
           transform_vertices(R, t, layout, buf, options);
-          ASSERT_EQ(std::memcmp(copy.data(), buf.data(), bytes), 0) << "in place != out of place, n " << n;
+          ASSERT_TRUE(bytes == 0 || std::memcmp(copy.data(), buf.data(), bytes) == 0) << "in place != out of place, n " << n;
 
           std::vector<bool> attribute_byte(layout.stride_bytes, false);
           for (const auto& a : attrs)

@@ -12,5 +12,11 @@ add_test(NAME consumer_find_package
                  "-DBUILD_TYPE=$<CONFIG>"
                  "-DEXPECTED_VERSION=${PROJECT_VERSION}"
                  "-DREADME=${PROJECT_SOURCE_DIR}/README.md"
+                 # A sanitizer build's static library needs the same runtime in the consumer, and
+                 # the TSan build's TBB.
+                 "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                 "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                 "-DEXTRA_PREFIX_PATH=${CMAKE_PREFIX_PATH}"
+                 "-DBUILD_RPATH=${CMAKE_BUILD_RPATH}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)

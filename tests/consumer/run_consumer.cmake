@@ -44,8 +44,10 @@ string(SUBSTRING "${example}" 0 ${example_end} example)
 file(WRITE ${WORK_DIR}/readme_example.cpp "${example}")
 
 # 2. Configure and build the consumer against the prefix only (no package registry, no build tree).
+string(REPLACE ";" "\\;" search_path "${prefix};${EXTRA_PREFIX_PATH}")
 run(configure ${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${WORK_DIR}/build -G ${GENERATOR}
-    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=${BUILD_TYPE} "-DCMAKE_PREFIX_PATH=${search_path}"
+    "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}" "-DCMAKE_BUILD_RPATH=${BUILD_RPATH}"
     -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DGIMBAL_EXPECTED_PREFIX=${prefix}
     -DGIMBAL_EXPECTED_VERSION=${EXPECTED_VERSION} -DGIMBAL_README_EXAMPLE=${WORK_DIR}/readme_example.cpp)
 run(build ${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${BUILD_TYPE})
