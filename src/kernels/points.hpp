@@ -78,6 +78,21 @@ inline void multiply(const batch<T, A> (&m)[9], const batch<T, A>* t, batch<T, A
   z = out[2];
 }
 
+// (x, y, z) <- m (x, y, z) for per-point matrices m, where `ok` marks the lanes whose point and
+// matrix are finite: the others are zeroed before the arithmetic and NaN after (see the top).
+template <class T, class A, class Mask>
+inline void multiply_per_point(const Mask& ok, batch<T, A> (&m)[9], batch<T, A>& x, batch<T, A>& y,
+                               batch<T, A>& z) noexcept {
+  if (xsimd::all(ok)) [[likely]] {
+    multiply<T, A, false>(m, nullptr, x, y, z);
+    return;
+  }
+  scrub<T, A>(ok, x), scrub<T, A>(ok, y), scrub<T, A>(ok, z);
+  for (auto& e : m) scrub<T, A>(ok, e);
+  multiply<T, A, false>(m, nullptr, x, y, z);
+  poison<T, A>(ok, x, y, z);
+}
+
 // First index h < W from which `out + records * h` is aligned to `bytes`, or no_alignment.
 template <class T>
 std::size_t aligned_from(const T* out, std::size_t records, std::size_t width, std::size_t bytes) noexcept {
@@ -209,14 +224,7 @@ struct each_matrix {
       m[e] = B::load_unaligned(planes[e] + i);
       ok = ok && finite_lanes<T, A>(m[e]);
     }
-    if (xsimd::all(ok)) [[likely]] {
-      multiply<T, A, false>(m, nullptr, x, y, z);
-      return;
-    }
-    scrub<T, A>(ok, x), scrub<T, A>(ok, y), scrub<T, A>(ok, z);
-    for (auto& e : m) scrub<T, A>(ok, e);
-    multiply<T, A, false>(m, nullptr, x, y, z);
-    poison<T, A>(ok, x, y, z);
+    multiply_per_point<T, A>(ok, m, x, y, z);
   }
   struct local {
     alignas(64) T planes[9][W];
@@ -246,14 +254,7 @@ struct each_euler {
     B m[9];  // all NaN for a non-finite angle
     compose_matrix<T, A, Seq>(va, vb, vc, m);
     const auto ok = finite_probe<T, A>(x, y, z) && finite_probe<T, A>(va, vb, vc);
-    if (xsimd::all(ok)) [[likely]] {
-      multiply<T, A, false>(m, nullptr, x, y, z);
-      return;
-    }
-    scrub<T, A>(ok, x), scrub<T, A>(ok, y), scrub<T, A>(ok, z);
-    for (auto& e : m) scrub<T, A>(ok, e);
-    multiply<T, A, false>(m, nullptr, x, y, z);
-    poison<T, A>(ok, x, y, z);
+    multiply_per_point<T, A>(ok, m, x, y, z);
   }
   struct local {
     alignas(64) T angles[3][W];
