@@ -28,7 +28,9 @@ def main(archive):
             continue
         member, kind, name = m.groups()
         defined_in[name].add(member)
-        if member in TARGET_MEMBERS and kind in ("W", "V", "u", "i"):
+        # Weak code only ("W"; "i" for ifuncs): weak data ("V", "u": e.g. a template's
+        # static constexpr table, emitted by unoptimised builds) is the same bytes in every TU.
+        if member in TARGET_MEMBERS and kind in ("W", "i"):
             weak_in_target[member].add(name)
     problems = []
     for member, names in weak_in_target.items():
