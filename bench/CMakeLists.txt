@@ -11,7 +11,7 @@
 # next build without re-running cmake by hand.
 #
 # Flags. The bench binary is -O2 (whatever CMAKE_BUILD_TYPE says: -O2 comes last), never
-# -ffast-math. The library keeps its own flags: it is portable and picks its SIMD target at run time,
+# fast-math. The library keeps its own flags: it is portable and picks its SIMD target at run time,
 # and each target is benchmarked through gimbal::exec::target. The peers get the best the machine
 # offers instead, so that the comparison is fair: by default -march=x86-64-v4 (AVX-512 F/CD/BW/DQ/VL,
 # what the library's avx512 target uses) with 512-bit vectors preferred. Only the peers_*.cpp

@@ -1,6 +1,6 @@
 # Compiler flags shared by gimbal's own targets.
 #
-# Kernels are never built with -ffast-math (it breaks NaN handling and the range reduction), and
+# Kernels are never built with fast-math flags (they break NaN handling and the range reduction), and
 # floating-point contraction is off so that a*b+c is contracted only where the code says fmadd.
 # Per-target ISA flags live on the target translation units (src/CMakeLists.txt), never on the
 # library as a whole: the library must run on any x86-64.
