@@ -94,7 +94,10 @@ inline void multiply_per_point(const Mask& ok, batch<T, A> (&m)[9], batch<T, A>&
 }
 
 // First index h < W from which `out + records * h` is aligned to `bytes`, or no_alignment.
-template <class T>
+// Templated on the arch too, although it does not use it: a template instantiated alike in every
+// target TU would be one weak symbol, and the linker may keep the AVX-512 build of it for all
+// (the ODR check caught exactly this in an unoptimised build).
+template <class A, class T>
 std::size_t aligned_from(const T* out, std::size_t records, std::size_t width, std::size_t bytes) noexcept {
   const auto address = reinterpret_cast<std::uintptr_t>(out);
   if (address % sizeof(T) != 0) return no_alignment;
@@ -118,7 +121,7 @@ struct packed {
   void store(std::size_t i, B x, B y, B z) const noexcept {
     xyz::store<T, A, Stream>(out + 3 * i, x, y, z);
   }
-  std::size_t stream_from() const noexcept { return aligned_from(out, 3, W, sizeof(B)); }
+  std::size_t stream_from() const noexcept { return aligned_from<A>(out, 3, W, sizeof(B)); }
 
   struct local {
     alignas(64) T in[3 * W];
@@ -161,9 +164,9 @@ struct planar {
   }
   // Streams only when the three planes have the same alignment phase.
   std::size_t stream_from() const noexcept {
-    const std::size_t h = aligned_from(out[0], 1, W, sizeof(B));
+    const std::size_t h = aligned_from<A>(out[0], 1, W, sizeof(B));
     for (int k = 1; k < 3; ++k)
-      if (aligned_from(out[k], 1, W, sizeof(B)) != h) return no_alignment;
+      if (aligned_from<A>(out[k], 1, W, sizeof(B)) != h) return no_alignment;
     return h;
   }
 

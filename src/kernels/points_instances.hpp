@@ -123,7 +123,7 @@ void instance_matrices(const T* a, const T* b, const T* c, const T* translation,
 
   std::size_t i = 0;
   if (stream) {
-    const std::size_t head = aligned_from(out, R, W, sizeof(B));
+    const std::size_t head = aligned_from<A>(out, R, W, sizeof(B));
     if (head != no_alignment) {
       i = std::min(head, n);
       if (i) padded(0, i);

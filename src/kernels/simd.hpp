@@ -98,14 +98,6 @@ inline auto quiet_abs_le(batch<T, A> x, T limit) noexcept {
   }
 }
 
-// The same for one value, with integer compares (relational float compares signal on NaN).
-template <class T>
-inline bool quiet_abs_le(T x, T limit) noexcept {
-  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-  constexpr U magnitude_mask = ~U(0) >> 1;
-  return (std::bit_cast<U>(x) & magnitude_mask) <= std::bit_cast<U>(limit);
-}
-
 // Bitwise select on full-width lane masks (all ones / all zeros): m ? x : y.
 template <class T, class A>
 inline batch<T, A> blend_bits(batch<T, A> m, batch<T, A> x, batch<T, A> y) noexcept {
