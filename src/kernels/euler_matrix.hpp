@@ -30,7 +30,7 @@ struct sequence {
 // The product from the six sines and cosines (sines already signed by the permutation's parity),
 // scattered to the sequence's entries.
 template <class T, class A, class Seq>
-inline void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, batch<T, A> cb, batch<T, A> sc,
+GIMBAL_KERNEL_INLINE void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, batch<T, A> cb, batch<T, A> sc,
                                batch<T, A> cc, batch<T, A> (&m)[9]) noexcept {
   using B = batch<T, A>;
   const B zero(T(0));
@@ -106,7 +106,7 @@ template <class T, class A, class Seq>
 
 // Computes the 9 entries (row-major) of R_i(a) R_j(b) R_k(c) for one batch.
 template <class T, class A, class Seq>
-inline void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
+GIMBAL_KERNEL_INLINE void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
   using B = batch<T, A>;
   if (!xsimd::all(in_fast_range<T, A>(a) && in_fast_range<T, A>(b) && in_fast_range<T, A>(c))) [[unlikely]] {
     compose_matrix_slow<T, A, Seq>(a, b, c, m);
@@ -146,11 +146,20 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
     }
   };
 
+  // The hot loops use copies of the pointers that nothing else can see: the originals are captured
+  // by `padded`, and the out-of-line slow path in the loop would make the compiler reload them from
+  // memory in every iteration (measured: 12 extra loads per batch, ~5% in cache).
+  const T* const pa = a;
+  const T* const pb = b;
+  const T* const pc = c;
+  T* o[9];
+  for (int e = 0; e < 9; ++e) o[e] = out[e];
+
   std::size_t i = 0;
   if (stream) {
     const auto phase = reinterpret_cast<std::uintptr_t>(out[0]) % bytes;
     for (int e = 1; e < 9; ++e)
-      if (reinterpret_cast<std::uintptr_t>(out[e]) % bytes != phase) stream = false;
+      if (reinterpret_cast<std::uintptr_t>(o[e]) % bytes != phase) stream = false;
     if (phase % sizeof(T) != 0) stream = false;
     if (stream) {
       std::size_t head = (bytes - phase) % bytes / sizeof(T);
@@ -159,16 +168,16 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
       i = head;
       for (; i + W <= n; i += W) {
         B m[9];
-        compose_matrix<T, A, Seq>(B::load_unaligned(a + i), B::load_unaligned(b + i), B::load_unaligned(c + i), m);
-        for (int e = 0; e < 9; ++e) store_stream<T, A>(out[e] + i, m[e]);
+        compose_matrix<T, A, Seq>(B::load_unaligned(pa + i), B::load_unaligned(pb + i), B::load_unaligned(pc + i), m);
+        for (int e = 0; e < 9; ++e) store_stream<T, A>(o[e] + i, m[e]);
       }
       stream_fence<A>();
     }
   }
   for (; i + W <= n; i += W) {
     B m[9];
-    compose_matrix<T, A, Seq>(B::load_unaligned(a + i), B::load_unaligned(b + i), B::load_unaligned(c + i), m);
-    for (int e = 0; e < 9; ++e) m[e].store_unaligned(out[e] + i);
+    compose_matrix<T, A, Seq>(B::load_unaligned(pa + i), B::load_unaligned(pb + i), B::load_unaligned(pc + i), m);
+    for (int e = 0; e < 9; ++e) m[e].store_unaligned(o[e] + i);
   }
   if (i < n) padded(i, n - i);
 }

@@ -63,7 +63,7 @@ inline void poison(const Mask& ok, batch<T, A>& x, batch<T, A>& y, batch<T, A>& 
 // (x, y, z) <- m (x, y, z) (+ t): each output one product and two fused multiply-adds (or three
 // fused multiply-adds from t), in the order m0 x, m1 y, m2 z.
 template <class T, class A, bool Translate>
-inline void multiply(const batch<T, A> (&m)[9], const batch<T, A>* t, batch<T, A>& x, batch<T, A>& y,
+GIMBAL_KERNEL_INLINE void multiply(const batch<T, A> (&m)[9], const batch<T, A>* t, batch<T, A>& x, batch<T, A>& y,
                      batch<T, A>& z) noexcept {
   batch<T, A> out[3];
   for (int row = 0; row < 3; ++row) {
@@ -81,7 +81,7 @@ inline void multiply(const batch<T, A> (&m)[9], const batch<T, A>* t, batch<T, A
 // (x, y, z) <- m (x, y, z) for per-point matrices m, where `ok` marks the lanes whose point and
 // matrix are finite: the others are zeroed before the arithmetic and NaN after (see the top).
 template <class T, class A, class Mask>
-inline void multiply_per_point(const Mask& ok, batch<T, A> (&m)[9], batch<T, A>& x, batch<T, A>& y,
+GIMBAL_KERNEL_INLINE void multiply_per_point(const Mask& ok, batch<T, A> (&m)[9], batch<T, A>& x, batch<T, A>& y,
                                batch<T, A>& z) noexcept {
   if (xsimd::all(ok)) [[likely]] {
     multiply<T, A, false>(m, nullptr, x, y, z);
@@ -116,9 +116,9 @@ struct packed {
   const T* in;
   T* out;
 
-  void load(std::size_t i, B& x, B& y, B& z) const noexcept { xyz::load<T, A>(in + 3 * i, x, y, z); }
+  GIMBAL_KERNEL_INLINE void load(std::size_t i, B& x, B& y, B& z) const noexcept { xyz::load<T, A>(in + 3 * i, x, y, z); }
   template <bool Stream>
-  void store(std::size_t i, B x, B y, B z) const noexcept {
+  GIMBAL_KERNEL_INLINE void store(std::size_t i, B x, B y, B z) const noexcept {
     xyz::store<T, A, Stream>(out + 3 * i, x, y, z);
   }
   std::size_t stream_from() const noexcept { return aligned_from<A>(out, 3, W, sizeof(B)); }
@@ -145,13 +145,13 @@ struct planar {
   const T* in[3];
   T* out[3];
 
-  void load(std::size_t i, B& x, B& y, B& z) const noexcept {
+  GIMBAL_KERNEL_INLINE void load(std::size_t i, B& x, B& y, B& z) const noexcept {
     x = B::load_unaligned(in[0] + i);
     y = B::load_unaligned(in[1] + i);
     z = B::load_unaligned(in[2] + i);
   }
   template <bool Stream>
-  void store(std::size_t i, B x, B y, B z) const noexcept {
+  GIMBAL_KERNEL_INLINE void store(std::size_t i, B x, B y, B z) const noexcept {
     if constexpr (Stream) {
       store_stream<T, A>(out[0] + i, x);
       store_stream<T, A>(out[1] + i, y);
@@ -199,7 +199,7 @@ struct fixed_rotation {
     for (int e = 0; e < 9; ++e) m[e] = B(rigid[e]);
     for (int k = 0; k < 3; ++k) t[k] = B(rigid[9 + k]);
   }
-  void apply(std::size_t, B& x, B& y, B& z) const noexcept {
+  GIMBAL_KERNEL_INLINE void apply(std::size_t, B& x, B& y, B& z) const noexcept {
     const auto ok = finite_probe<T, A>(x, y, z);
     if (xsimd::all(ok)) [[likely]] {
       multiply<T, A, Translate>(m, t, x, y, z);
@@ -220,7 +220,7 @@ struct each_matrix {
   static constexpr std::size_t W = B::size;
   const T* planes[9];
 
-  void apply(std::size_t i, B& x, B& y, B& z) const noexcept {
+  GIMBAL_KERNEL_INLINE void apply(std::size_t i, B& x, B& y, B& z) const noexcept {
     B m[9];
     auto ok = finite_probe<T, A>(x, y, z);
     for (int e = 0; e < 9; ++e) {
@@ -252,7 +252,7 @@ struct each_euler {
   const T* b;
   const T* c;
 
-  void apply(std::size_t i, B& x, B& y, B& z) const noexcept {
+  GIMBAL_KERNEL_INLINE void apply(std::size_t i, B& x, B& y, B& z) const noexcept {
     const B va = B::load_unaligned(a + i), vb = B::load_unaligned(b + i), vc = B::load_unaligned(c + i);
     B m[9];  // all NaN for a non-finite angle
     compose_matrix<T, A, Seq>(va, vb, vc, m);
@@ -277,7 +277,7 @@ struct each_euler {
 template <class T, class A, class Points, class Rotation>
 void run(const Points& points, const Rotation& rotation, std::size_t n, bool stream) noexcept {
   constexpr std::size_t W = batch<T, A>::size;
-  auto whole = [&](std::size_t i, auto streaming) {
+  auto whole = [&](std::size_t i, auto streaming) GIMBAL_LAMBDA_INLINE {
     batch<T, A> x, y, z;
     points.load(i, x, y, z);
     rotation.apply(i, x, y, z);

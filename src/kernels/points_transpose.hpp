@@ -81,7 +81,7 @@ inline batch<T, A> interleaved(batch<T, A> sx, batch<T, A> sy, batch<T, A> sz) n
 
 // W packed points at p (3W elements, any alignment of T) to planes x, y, z.
 template <class T, class A>
-inline void load(const T* p, batch<T, A>& x, batch<T, A>& y, batch<T, A>& z) noexcept {
+GIMBAL_KERNEL_INLINE void load(const T* p, batch<T, A>& x, batch<T, A>& y, batch<T, A>& z) noexcept {
   using B = batch<T, A>;
   constexpr std::size_t W = B::size;
   const B v0 = B::load_unaligned(p), v1 = B::load_unaligned(p + W), v2 = B::load_unaligned(p + 2 * W);
@@ -92,7 +92,7 @@ inline void load(const T* p, batch<T, A>& x, batch<T, A>& y, batch<T, A>& z) noe
 
 // Planes x, y, z to W packed points at p. Stream: p is sizeof(batch)-aligned; non-temporal stores.
 template <class T, class A, bool Stream>
-inline void store(T* p, batch<T, A> x, batch<T, A> y, batch<T, A> z) noexcept {
+GIMBAL_KERNEL_INLINE void store(T* p, batch<T, A> x, batch<T, A> y, batch<T, A> z) noexcept {
   using B = batch<T, A>;
   using I = batch<index_for<T>, A>;
   constexpr std::size_t W = B::size;

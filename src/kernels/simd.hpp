@@ -13,6 +13,12 @@
 
 #include <immintrin.h>
 
+// For the pieces of a hot loop body: GCC's inliner gives up on the larger ones (compose_matrix in the
+// fused point kernels was an out-of-line call, with every batch spilled around it: half the speed).
+#define GIMBAL_KERNEL_INLINE [[gnu::always_inline]] inline
+// The same for a lambda: `[&](int i) GIMBAL_LAMBDA_INLINE { ... }`.
+#define GIMBAL_LAMBDA_INLINE __attribute__((always_inline))
+
 namespace gimbal::kernels {
 
 template <class T, class A>

@@ -105,7 +105,7 @@ inline auto in_fast_range(batch<T, A> x) noexcept {
 // |x| <= fast_limit), which is far below float's resolution of the results but not a small
 // relative error when r itself is tiny.
 template <class T, class A, bool NegateSin = false, bool AbsoluteOnly = false>
-inline void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& quadrant) noexcept {
+GIMBAL_KERNEL_INLINE void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& quadrant) noexcept {
   using B = batch<T, A>;
   using K = sincos_constants<T>;
   constexpr T magic = NegateSin ? K::magic + T(2) : K::magic;
@@ -127,7 +127,7 @@ inline void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& qua
 // Step 4: sine and cosine of x = quadrant * pi/2 + r (with NegateSin, of the x whose quadrant was
 // offset by 2 in reduce_fast: -sin(x) and cos(x)).
 template <class T, class A, bool NegateSin = false>
-inline void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A> quadrant, batch<T, A>& sin_out,
+GIMBAL_KERNEL_INLINE void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A> quadrant, batch<T, A>& sin_out,
                                 batch<T, A>& cos_out) noexcept {
   using B = batch<T, A>;
   using I = batch<int_for<T>, A>;
