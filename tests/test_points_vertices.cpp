@@ -246,10 +246,13 @@ TEST_P(Instances, MatchReferenceInBothLayouts) {
         for (std::size_t i = 0; i < 3 * n; ++i) scales[i] = T(0.5) + T(i % 7);
         for (const int scale_kind : {0, 1, 3}) {
           for (const bool translate : {false, true}) {
-            for (const instance_layout layout : {instance_layout::column_major_4x4, instance_layout::row_major_3x4}) {
+            for (const instance_layout layout : {instance_layout::column_major_4x4, instance_layout::row_major_3x4})
+            // Offsets: 64-byte aligned, 16-byte aligned (both stream when asked) and unaligned.
+            for (const std::size_t offset : {std::size_t{0}, 16 / sizeof(T), std::size_t{1}}) {
               const std::size_t record = layout == instance_layout::column_major_4x4 ? 16 : 12;
-              test::offset_packed<T> storage(n * record / 3 + 1, 1, std::numeric_limits<T>::quiet_NaN());
-              const std::span<T> out = storage.span().first(record * n);
+              test::offset_packed<T> storage(n * record / 3 + 1, offset, std::numeric_limits<T>::quiet_NaN());
+              const std::span<T> whole = storage.span();
+              const std::span<T> out = whole.first(record * n);
               const std::span<const T> t_span = translate ? std::span<const T>(translations) : std::span<const T>();
               const std::span<const T> s_span = std::span<const T>(scales).first(static_cast<std::size_t>(scale_kind) * n);
               instance_matrices<T>(conv, angles.a, angles.b, angles.c, t_span, s_span, layout, out,
@@ -270,10 +273,13 @@ TEST_P(Instances, MatchReferenceInBothLayouts) {
                     const T got = out[record * i + (record == 16 ? 4 * col + row : 4 * row + col)];
                     ASSERT_LE(std::abs(static_cast<double>(got) - expected), bound)
                         << conv.name() << " instance " << i << " of " << n << " (" << row << ", " << col
-                        << ") scale " << scale_kind << " translate " << translate << " record " << record;
+                        << ") scale " << scale_kind << " translate " << translate << " record " << record
+                        << " offset " << offset;
                   }
                 }
               }
+              for (std::size_t k = record * n; k < whole.size(); ++k)
+                ASSERT_TRUE(std::isnan(whole[k])) << "element " << k << " past the last record was written";
             }
           }
         }

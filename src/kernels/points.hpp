@@ -254,10 +254,9 @@ struct each_euler {
 
   GIMBAL_KERNEL_INLINE void apply(std::size_t i, B& x, B& y, B& z) const noexcept {
     const B va = B::load_unaligned(a + i), vb = B::load_unaligned(b + i), vc = B::load_unaligned(c + i);
-    B m[9];  // all NaN for a non-finite angle
+    B m[9];  // all (quiet) NaN for a non-finite angle: NaN * x raises nothing and gives NaN
     compose_matrix<T, A, Seq>(va, vb, vc, m);
-    const auto ok = finite_probe<T, A>(x, y, z) && finite_probe<T, A>(va, vb, vc);
-    multiply_per_point<T, A>(ok, m, x, y, z);
+    multiply_per_point<T, A>(finite_probe<T, A>(x, y, z), m, x, y, z);
   }
   struct local {
     alignas(64) T angles[3][W];
