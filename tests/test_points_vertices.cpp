@@ -166,6 +166,13 @@ TEST_P(Vertices, ThreadCountDoesNotChangeBitsAndNonFiniteStaysInItsAttribute) {
         EXPECT_FALSE(std::isnan(nrm[k])) << "vertex " << i;
       }
     }
+    // Vertices 6 and 16 hold the same position; 6 shares its group of vertices with the bad one, so
+    // on AVX-512 it takes the planar path and 16 the lane path: the bits must not depend on that.
+    const std::size_t stride = layout.stride_bytes, at = layout.position_offset;
+    EXPECT_EQ(0, std::memcmp(serial.data() + 6 * stride + at, serial.data() + 16 * stride + at, 3 * sizeof(T)));
+    // ...nor on whether the vertex is in the tail: n - 1 and 10 both hold (0, 1, -2).
+    static_assert((3 * 8192 + 5 - 1) % 10 == 0);
+    EXPECT_EQ(0, std::memcmp(serial.data() + 10 * stride + at, serial.data() + (n - 1) * stride + at, 3 * sizeof(T)));
   });
 }
 

@@ -15,9 +15,25 @@
 
 // For the pieces of a hot loop body: GCC's inliner gives up on the larger ones (compose_matrix in the
 // fused point kernels was an out-of-line call, with every batch spilled around it: half the speed).
+// Only in optimised builds without sanitizers: there the speed is not the point, and forced
+// inlining of instrumented code made single target TUs take over 15 minutes to compile (ASan, -O2
+// -g). The arithmetic does not change (-ffp-contract=off, explicit fused multiply-adds).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define GIMBAL_NO_FORCED_INLINE 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || !defined(__OPTIMIZE__)
+#define GIMBAL_NO_FORCED_INLINE 1
+#endif
+#ifdef GIMBAL_NO_FORCED_INLINE
+#define GIMBAL_KERNEL_INLINE inline
+#define GIMBAL_LAMBDA_INLINE
+#else
 #define GIMBAL_KERNEL_INLINE [[gnu::always_inline]] inline
 // The same for a lambda: `[&](int i) GIMBAL_LAMBDA_INLINE { ... }`.
 #define GIMBAL_LAMBDA_INLINE __attribute__((always_inline))
+#endif
 
 namespace gimbal::kernels {
 
