@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -119,39 +120,43 @@ GIMBAL_KERNEL_INLINE void transform_attribute_fast(const fixed_rotation<T, A, Tr
   if (k < count) transform_attribute<T, A>(planar, in + k * stride, out + k * stride, count - k, stride, offset);
 }
 
+// Prefetches the batch `ahead` bytes past src and dst (hardware prefetchers missed these streams:
+// the AVX-512 path ran at 0.3 of memcpy at 10^7 vertices without, 1.0 with). Addresses are formed as
+// integers, so that no pointer goes past the buffer; a prefetch never faults.
+template <class A>
+GIMBAL_KERNEL_INLINE void prefetch_batch(const std::byte* src, const std::byte* dst, std::size_t bytes,
+                                         std::size_t ahead) noexcept {
+  const auto s = reinterpret_cast<std::uintptr_t>(src) + ahead, d = reinterpret_cast<std::uintptr_t>(dst) + ahead;
+  for (std::size_t b = 0; b < bytes; b += 64) {
+    __builtin_prefetch(reinterpret_cast<const void*>(s + b), 0, 0);
+    __builtin_prefetch(reinterpret_cast<const void*>(d + b), 1, 0);
+  }
+}
+
 template <class T, class A>
 void transform_vertices(const T* rigid, const std::byte* in, std::byte* out, std::size_t n,
                         const detail::vertex_offsets& layout) noexcept {
   constexpr std::size_t W = batch<T, A>::size;
+  constexpr std::size_t batches_ahead = 4;
   const fixed_rotation<T, A, true> position(rigid);
   const fixed_rotation<T, A, false> direction(rigid);
+  const lane_rotation<T, A, true> position_lanes(rigid);
+  const lane_rotation<T, A, false> direction_lanes(rigid);
   const std::size_t stride = layout.stride;
-  if constexpr (is_avx512<A>) {
-    const lane_rotation<T, A, true> position_lanes(rigid);
-    const lane_rotation<T, A, false> direction_lanes(rigid);
-    for (std::size_t i = 0; i < n; i += W) {
-      const std::size_t count = n - i < W ? n - i : W;
-      const std::byte* src = in + i * stride;
-      std::byte* dst = out + i * stride;
-      if (src != dst) std::memcpy(dst, src, count * stride);
-      transform_attribute_fast<T, A>(position, position_lanes, src, dst, count, stride, layout.position);
-      if (layout.normal != detail::no_attribute)
-        transform_attribute_fast<T, A>(direction, direction_lanes, src, dst, count, stride, layout.normal);
-      if (layout.tangent != detail::no_attribute)
-        transform_attribute_fast<T, A>(direction, direction_lanes, src, dst, count, stride, layout.tangent);
-    }
-    return;
-  }
+  auto attribute = [&](const auto& planar, const auto& lanes, const std::byte* src, std::byte* dst, std::size_t count,
+                       std::size_t offset) GIMBAL_LAMBDA_INLINE {
+    if constexpr (is_avx512<A>) transform_attribute_fast<T, A>(planar, lanes, src, dst, count, stride, offset);
+    else transform_attribute<T, A>(planar, src, dst, count, stride, offset);
+  };
   for (std::size_t i = 0; i < n; i += W) {
     const std::size_t count = n - i < W ? n - i : W;
     const std::byte* src = in + i * stride;
     std::byte* dst = out + i * stride;
+    prefetch_batch<A>(src, dst, W * stride, batches_ahead * W * stride);
     if (src != dst) std::memcpy(dst, src, count * stride);
-    transform_attribute<T, A>(position, src, dst, count, stride, layout.position);
-    if (layout.normal != detail::no_attribute)
-      transform_attribute<T, A>(direction, src, dst, count, stride, layout.normal);
-    if (layout.tangent != detail::no_attribute)
-      transform_attribute<T, A>(direction, src, dst, count, stride, layout.tangent);
+    attribute(position, position_lanes, src, dst, count, layout.position);
+    if (layout.normal != detail::no_attribute) attribute(direction, direction_lanes, src, dst, count, layout.normal);
+    if (layout.tangent != detail::no_attribute) attribute(direction, direction_lanes, src, dst, count, layout.tangent);
   }
 }
 
