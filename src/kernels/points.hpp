@@ -93,6 +93,15 @@ GIMBAL_KERNEL_INLINE void multiply_per_point(const Mask& ok, batch<T, A> (&m)[9]
   poison<T, A>(ok, x, y, z);
 }
 
+// Read prefetch of `bytes` from byte `at` of p, as integers (no pointer is formed past a buffer; a
+// prefetch never faults).
+inline constexpr std::size_t prefetch_batches = 8;
+template <class T>
+GIMBAL_KERNEL_INLINE void prefetch_bytes(const T* p, std::size_t at, std::size_t bytes) noexcept {
+  const auto base = reinterpret_cast<std::uintptr_t>(p) + at;
+  for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(reinterpret_cast<const void*>(base + b), 0, 0);
+}
+
 // First index h < W from which `out + records * h` is aligned to `bytes`, or no_alignment.
 // Templated on the arch too, although it does not use it: a template instantiated alike in every
 // target TU would be one weak symbol, and the linker may keep the AVX-512 build of it for all
@@ -122,6 +131,7 @@ struct packed {
     xyz::store<T, A, Stream>(out + 3 * i, x, y, z);
   }
   std::size_t stream_from() const noexcept { return aligned_from<A>(out, 3, W, sizeof(B)); }
+  GIMBAL_KERNEL_INLINE void prefetch(std::size_t i) const noexcept { prefetch_bytes(in, 3 * i * sizeof(T), 3 * W * sizeof(T)); }
 
   struct local {
     alignas(64) T in[3 * W];
@@ -162,6 +172,7 @@ struct planar {
       z.store_unaligned(out[2] + i);
     }
   }
+  GIMBAL_KERNEL_INLINE void prefetch(std::size_t) const noexcept {}
   // Streams only when the three planes have the same alignment phase.
   std::size_t stream_from() const noexcept {
     const std::size_t h = aligned_from<A>(out[0], 1, W, sizeof(B));
@@ -209,6 +220,7 @@ struct fixed_rotation {
     multiply<T, A, Translate>(m, t, x, y, z);
     poison<T, A>(ok, x, y, z);
   }
+  GIMBAL_KERNEL_INLINE void prefetch(std::size_t) const noexcept {}
   struct local {};
   const fixed_rotation& padded(local&, std::size_t, std::size_t) const noexcept { return *this; }
 };
@@ -228,6 +240,9 @@ struct each_matrix {
       ok = ok && finite_lanes<T, A>(m[e]);
     }
     multiply_per_point<T, A>(ok, m, x, y, z);
+  }
+  GIMBAL_KERNEL_INLINE void prefetch(std::size_t i) const noexcept {
+    for (int e = 0; e < 9; ++e) prefetch_bytes(planes[e], i * sizeof(T), W * sizeof(T));
   }
   struct local {
     alignas(64) T planes[9][W];
@@ -258,6 +273,11 @@ struct each_euler {
     compose_matrix<T, A, Seq>(va, vb, vc, m);
     multiply_per_point<T, A>(finite_probe<T, A>(x, y, z), m, x, y, z);
   }
+  GIMBAL_KERNEL_INLINE void prefetch(std::size_t i) const noexcept {
+    prefetch_bytes(a, i * sizeof(T), W * sizeof(T));
+    prefetch_bytes(b, i * sizeof(T), W * sizeof(T));
+    prefetch_bytes(c, i * sizeof(T), W * sizeof(T));
+  }
   struct local {
     alignas(64) T angles[3][W];
   };
@@ -277,6 +297,8 @@ template <class T, class A, class Points, class Rotation>
 void run(const Points& points, const Rotation& rotation, std::size_t n, bool stream) noexcept {
   constexpr std::size_t W = batch<T, A>::size;
   auto whole = [&](std::size_t i, auto streaming) GIMBAL_LAMBDA_INLINE {
+    points.prefetch(i + prefetch_batches * W);
+    rotation.prefetch(i + prefetch_batches * W);
     batch<T, A> x, y, z;
     points.load(i, x, y, z);
     rotation.apply(i, x, y, z);
