@@ -94,9 +94,9 @@ GIMBAL_KERNEL_INLINE void multiply_per_point(const Mask& ok, batch<T, A> (&m)[9]
 }
 
 // Read prefetch of `bytes` from byte `at` of p, as integers (no pointer is formed past a buffer; a
-// prefetch never faults).
+// prefetch never faults). Templated on the arch for the reason given at aligned_from.
 inline constexpr std::size_t prefetch_batches = 8;
-template <class T>
+template <class A, class T>
 GIMBAL_KERNEL_INLINE void prefetch_bytes(const T* p, std::size_t at, std::size_t bytes) noexcept {
   const auto base = reinterpret_cast<std::uintptr_t>(p) + at;
   for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(reinterpret_cast<const void*>(base + b), 0, 0);
@@ -131,7 +131,7 @@ struct packed {
     xyz::store<T, A, Stream>(out + 3 * i, x, y, z);
   }
   std::size_t stream_from() const noexcept { return aligned_from<A>(out, 3, W, sizeof(B)); }
-  GIMBAL_KERNEL_INLINE void prefetch(std::size_t i) const noexcept { prefetch_bytes(in, 3 * i * sizeof(T), 3 * W * sizeof(T)); }
+  GIMBAL_KERNEL_INLINE void prefetch(std::size_t i) const noexcept { prefetch_bytes<A>(in, 3 * i * sizeof(T), 3 * W * sizeof(T)); }
 
   struct local {
     alignas(64) T in[3 * W];
@@ -242,7 +242,7 @@ struct each_matrix {
     multiply_per_point<T, A>(ok, m, x, y, z);
   }
   GIMBAL_KERNEL_INLINE void prefetch(std::size_t i) const noexcept {
-    for (int e = 0; e < 9; ++e) prefetch_bytes(planes[e], i * sizeof(T), W * sizeof(T));
+    for (int e = 0; e < 9; ++e) prefetch_bytes<A>(planes[e], i * sizeof(T), W * sizeof(T));
   }
   struct local {
     alignas(64) T planes[9][W];
@@ -274,9 +274,9 @@ struct each_euler {
     multiply_per_point<T, A>(finite_probe<T, A>(x, y, z), m, x, y, z);
   }
   GIMBAL_KERNEL_INLINE void prefetch(std::size_t i) const noexcept {
-    prefetch_bytes(a, i * sizeof(T), W * sizeof(T));
-    prefetch_bytes(b, i * sizeof(T), W * sizeof(T));
-    prefetch_bytes(c, i * sizeof(T), W * sizeof(T));
+    prefetch_bytes<A>(a, i * sizeof(T), W * sizeof(T));
+    prefetch_bytes<A>(b, i * sizeof(T), W * sizeof(T));
+    prefetch_bytes<A>(c, i * sizeof(T), W * sizeof(T));
   }
   struct local {
     alignas(64) T angles[3][W];
