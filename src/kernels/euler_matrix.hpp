@@ -157,7 +157,7 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
 
   std::size_t i = 0;
   if (stream) {
-    const auto phase = reinterpret_cast<std::uintptr_t>(out[0]) % bytes;
+    const auto phase = reinterpret_cast<std::uintptr_t>(o[0]) % bytes;
     for (int e = 1; e < 9; ++e)
       if (reinterpret_cast<std::uintptr_t>(o[e]) % bytes != phase) stream = false;
     if (phase % sizeof(T) != 0) stream = false;

@@ -55,43 +55,27 @@ GIMBAL_KERNEL_INLINE void store_piece(T* p, batch<T, A> v) noexcept {
   }
 }
 
-// In-lane unpacks (per 128-bit lane on every target, as the instructions are).
-template <class T, class A>
-GIMBAL_KERNEL_INLINE batch<T, A> unpack_lo(batch<T, A> x, batch<T, A> y) noexcept {
+// In-lane unpacks (per 128-bit lane on every target, as the instructions are): High picks the
+// upper halves of each lane of x and y, interleaved.
+template <class T, class A, bool High>
+GIMBAL_KERNEL_INLINE batch<T, A> unpack(batch<T, A> x, batch<T, A> y) noexcept {
+  constexpr bool f = std::is_same_v<T, float>;
   if constexpr (is_avx512<A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm512_unpacklo_ps(x, y);
-    else return _mm512_unpacklo_pd(x, y);
+    if constexpr (f) return High ? _mm512_unpackhi_ps(x, y) : _mm512_unpacklo_ps(x, y);
+    else return High ? _mm512_unpackhi_pd(x, y) : _mm512_unpacklo_pd(x, y);
   } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm256_unpacklo_ps(x, y);
-    else return _mm256_unpacklo_pd(x, y);
+    if constexpr (f) return High ? _mm256_unpackhi_ps(x, y) : _mm256_unpacklo_ps(x, y);
+    else return High ? _mm256_unpackhi_pd(x, y) : _mm256_unpacklo_pd(x, y);
   } else {
-    if constexpr (std::is_same_v<T, float>) return _mm_unpacklo_ps(x, y);
-    else return _mm_unpacklo_pd(x, y);
-  }
-}
-template <class T, class A>
-GIMBAL_KERNEL_INLINE batch<T, A> unpack_hi(batch<T, A> x, batch<T, A> y) noexcept {
-  if constexpr (is_avx512<A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm512_unpackhi_ps(x, y);
-    else return _mm512_unpackhi_pd(x, y);
-  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm256_unpackhi_ps(x, y);
-    else return _mm256_unpackhi_pd(x, y);
-  } else {
-    if constexpr (std::is_same_v<T, float>) return _mm_unpackhi_ps(x, y);
-    else return _mm_unpackhi_pd(x, y);
+    if constexpr (f) return High ? _mm_unpackhi_ps(x, y) : _mm_unpacklo_ps(x, y);
+    else return High ? _mm_unpackhi_pd(x, y) : _mm_unpacklo_pd(x, y);
   }
 }
 // The same on float planes taken as pairs of floats (the second step of the 4x4 transpose).
-template <class A>
-GIMBAL_KERNEL_INLINE batch<float, A> unpack_pairs_lo(batch<float, A> x, batch<float, A> y) noexcept {
+template <class A, bool High>
+GIMBAL_KERNEL_INLINE batch<float, A> unpack_pairs(batch<float, A> x, batch<float, A> y) noexcept {
   using D = batch<double, A>;
-  return xsimd::bitwise_cast<batch<float, A>>(unpack_lo<double, A>(xsimd::bitwise_cast<D>(x), xsimd::bitwise_cast<D>(y)));
-}
-template <class A>
-GIMBAL_KERNEL_INLINE batch<float, A> unpack_pairs_hi(batch<float, A> x, batch<float, A> y) noexcept {
-  using D = batch<double, A>;
-  return xsimd::bitwise_cast<batch<float, A>>(unpack_hi<double, A>(xsimd::bitwise_cast<D>(x), xsimd::bitwise_cast<D>(y)));
+  return xsimd::bitwise_cast<batch<float, A>>(unpack<double, A, High>(xsimd::bitwise_cast<D>(x), xsimd::bitwise_cast<D>(y)));
 }
 
 // AVX-512 float 4x4 records are one batch each: the four pieces of a record are put together by a
@@ -113,15 +97,15 @@ GIMBAL_KERNEL_INLINE void store_records(const batch<T, A> (&e)[R], T* out) noexc
   B r[G][P];
   for (std::size_t g = 0; g < G; ++g) {
     if constexpr (P == 4) {
-      const B t0 = unpack_lo<T, A>(e[4 * g], e[4 * g + 1]), t1 = unpack_lo<T, A>(e[4 * g + 2], e[4 * g + 3]);
-      const B t2 = unpack_hi<T, A>(e[4 * g], e[4 * g + 1]), t3 = unpack_hi<T, A>(e[4 * g + 2], e[4 * g + 3]);
-      r[g][0] = unpack_pairs_lo<A>(t0, t1);
-      r[g][1] = unpack_pairs_hi<A>(t0, t1);
-      r[g][2] = unpack_pairs_lo<A>(t2, t3);
-      r[g][3] = unpack_pairs_hi<A>(t2, t3);
+      const B t0 = unpack<T, A, false>(e[4 * g], e[4 * g + 1]), t1 = unpack<T, A, false>(e[4 * g + 2], e[4 * g + 3]);
+      const B t2 = unpack<T, A, true>(e[4 * g], e[4 * g + 1]), t3 = unpack<T, A, true>(e[4 * g + 2], e[4 * g + 3]);
+      r[g][0] = unpack_pairs<A, false>(t0, t1);
+      r[g][1] = unpack_pairs<A, true>(t0, t1);
+      r[g][2] = unpack_pairs<A, false>(t2, t3);
+      r[g][3] = unpack_pairs<A, true>(t2, t3);
     } else {
-      r[g][0] = unpack_lo<T, A>(e[2 * g], e[2 * g + 1]);
-      r[g][1] = unpack_hi<T, A>(e[2 * g], e[2 * g + 1]);
+      r[g][0] = unpack<T, A, false>(e[2 * g], e[2 * g + 1]);
+      r[g][1] = unpack<T, A, true>(e[2 * g], e[2 * g + 1]);
     }
   }
   if constexpr (Whole) {
