@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -552,6 +553,38 @@ TEST_P(Matrix, AcceptsAdjacentSpans) {
 
 INSTANTIATE_TEST_SUITE_P(Targets, Matrix, testing::ValuesIn(test::supported_targets_and_types()),
                          test::target_and_type_name);
+
+// ---- the float kernel's cosine, alone ----
+//
+// With pitch = roll = 0, entry (0, 0) of "ZYX" is cos(yaw) * 1 * 1: the float kernels' own cosine
+// (the shorter polynomial of src/kernels/sincos.hpp, kept for absolute bounds), without products.
+// Every float in [0.78, 0.7862] (the edge of the polynomial's range |r| <= pi/4, where its error
+// peaks) and 2^20 spread over [-pi, pi]. Bound 1.5e-7, far inside the 1e-6 that matrix.hpp states
+// for entries; measured 1.0e-7 on avx2 and avx512, 1.2e-7 on sse2 (two roundings per step).
+TEST(MatrixCosine, FloatKernelCosineErrsAtMost1point5e7) {
+  std::vector<float> yaw;
+  for (float x = 0.78f; x <= 0.7862f; x = std::nextafter(x, 1.0f)) yaw.push_back(x), yaw.push_back(-x);
+  const std::size_t spread = std::size_t{1} << 20;
+  for (std::size_t i = 0; i < spread; ++i)
+    yaw.push_back(static_cast<float>(-std::numbers::pi + 2 * std::numbers::pi * (static_cast<double>(i) + 0.5) / spread));
+  const std::vector<float> zero(yaw.size(), 0.0f);
+  gimbal::matrix_buffer<float> m(yaw.size());
+  for (const simd_target target : test::supported_targets()) {
+    if (target == simd_target::scalar) continue;  // the reference rounded to float: not this polynomial
+    exec options;
+    options.target = target;
+    gimbal::euler_to_matrix<float>(gimbal::yaw_pitch_roll, yaw, zero, zero, m.planes(), options);
+    double worst = 0;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < yaw.size(); ++i) {
+      const double error = std::abs(static_cast<double>(m[0][i]) - std::cos(static_cast<double>(yaw[i])));
+      if (error > worst) worst = error, at = i;
+    }
+    EXPECT_LE(worst, 1.5e-7) << target_name(target) << ": cos(" << std::hexfloat << yaw[at] << ")";
+    std::printf("[ measured ] %s float kernel cosine, %zu angles: max error %.3g\n",
+                std::string(target_name(target)).c_str(), yaw.size(), worst);
+  }
+}
 
 // ---- 10^6 orientations, every target, per convention ----
 //

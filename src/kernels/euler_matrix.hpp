@@ -119,9 +119,9 @@ GIMBAL_KERNEL_INLINE void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, 
   reduce_fast<T, A, Seq::odd, coarse>(a, ra, qa);
   reduce_fast<T, A, Seq::odd, coarse>(b, rb, qb);
   reduce_fast<T, A, Seq::odd, coarse>(c, rc, qc);
-  sincos_from_reduced<T, A, Seq::odd>(ra, qa, sa, ca);
-  sincos_from_reduced<T, A, Seq::odd>(rb, qb, sb, cb);
-  sincos_from_reduced<T, A, Seq::odd>(rc, qc, sc, cc);
+  sincos_from_reduced<T, A, Seq::odd, coarse>(ra, qa, sa, ca);
+  sincos_from_reduced<T, A, Seq::odd, coarse>(rb, qb, sb, cb);
+  sincos_from_reduced<T, A, Seq::odd, coarse>(rc, qc, sc, cc);
   matrix_from_sincos<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
 }
 

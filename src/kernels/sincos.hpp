@@ -39,6 +39,11 @@ struct sincos_constants<float> {
   // sin(r) = r + r^3 * (s0 + s1 z + s2 z^2), cos(r) = 1 + z (c0 + c1 z + c2 z^2 + c3 z^3), z = r^2
   static constexpr float sin_poly[] = {-1.6666654611e-1f, 8.3321608736e-3f, -1.9515295891e-4f};
   static constexpr float cos_poly[] = {-0.5f, 4.166664568298827e-2f, -1.388731625493765e-3f, 2.443315711809948e-5f};
+  // For callers that need an absolute bound only (AbsoluteOnly): cos(r) = 1 + z (c0 + c1 z + c2 z^2),
+  // one multiply-add less. A minimax fit of cos(r) - 1 on |r| <= pi/4 (weighted least squares,
+  // Lawson iterations): 3.2e-8 with exact coefficients; evaluated in float, over every float in
+  // [0, pi/4 * 1.001], 8.9e-8 absolute against 5.2e-8 for cos_poly (tests/test_trig.cpp).
+  static constexpr float cos_poly_short[] = {-0.49999894782411125f, 0.04165629463137882f, -0.001359782371661952f};
 };
 
 template <>
@@ -125,8 +130,9 @@ GIMBAL_KERNEL_INLINE void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_f
 }
 
 // Step 4: sine and cosine of x = quadrant * pi/2 + r (with NegateSin, of the x whose quadrant was
-// offset by 2 in reduce_fast: -sin(x) and cos(x)).
-template <class T, class A, bool NegateSin = false>
+// offset by 2 in reduce_fast: -sin(x) and cos(x)). AbsoluteOnly (float): the shorter cosine
+// polynomial, cos_poly_short.
+template <class T, class A, bool NegateSin = false, bool AbsoluteOnly = false>
 GIMBAL_KERNEL_INLINE void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A> quadrant, batch<T, A>& sin_out,
                                 batch<T, A>& cos_out) noexcept {
   using B = batch<T, A>;
@@ -135,7 +141,9 @@ GIMBAL_KERNEL_INLINE void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A
   constexpr int bits = static_cast<int>(sizeof(T) * 8);
   const B z = r * r;
   const B s = fmadd(r * z, horner<T, A>(z, K::sin_poly), r);
-  const B c = fmadd(horner<T, A>(z, K::cos_poly), z, B(T(1)));
+  B c;
+  if constexpr (AbsoluteOnly && std::is_same_v<T, float>) c = fmadd(horner<T, A>(z, K::cos_poly_short), z, B(T(1)));
+  else c = fmadd(horner<T, A>(z, K::cos_poly), z, B(T(1)));
   // Odd quadrants swap sine and cosine (quadrant bit 0 moved to the sign bit selects); sin is
   // negated in quadrants 2, 3 and cos in 1, 2 (bit 1 of quadrant, resp. quadrant + 1).
   const B sign_mask(T(-0.0));
@@ -149,7 +157,8 @@ GIMBAL_KERNEL_INLINE void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A
 }
 
 // The whole sincos for any input: the fast path, plus the exact reduction for the lanes outside it.
-// AbsoluteOnly as in reduce_fast (callers that use it must use it on every path of a lane).
+// AbsoluteOnly as in reduce_fast and sincos_from_reduced (callers that use it must use it on every
+// path of a lane).
 template <class T, class A, bool AbsoluteOnly = false>
 inline void sincos(batch<T, A> x, batch<T, A>& sin_out, batch<T, A>& cos_out) noexcept {
   using B = batch<T, A>;
@@ -164,7 +173,7 @@ inline void sincos(batch<T, A> x, batch<T, A>& sin_out, batch<T, A>& cos_out) no
     reduce_fast<T, A, false, AbsoluteOnly>(xsimd::select(fast, x, B(T(0))), r, quadrant);
     reduce_large_lanes<T, A>(x, fast, r, quadrant);
   }
-  sincos_from_reduced<T, A>(r, quadrant, sin_out, cos_out);
+  sincos_from_reduced<T, A, false, AbsoluteOnly>(r, quadrant, sin_out, cos_out);
 }
 
 }  // namespace gimbal::kernels
