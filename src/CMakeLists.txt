@@ -17,12 +17,17 @@ add_library(gimbal STATIC
 add_library(gimbal::gimbal ALIAS gimbal)
 
 # One translation unit per SIMD target, each with only its own flags (see src/targets/).
-set_source_files_properties(targets/sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2")
-set_source_files_properties(targets/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+# -fschedule-insns -fsched-pressure: GCC's instruction scheduling before register allocation (off by
+# default on x86), pressure-aware so it does not add spills. It spaces each batch's long dependency
+# chains (reduction, polynomials, products) apart: 1-3% on the AVX-512 matrix kernel, measured in
+# cache and at N=32768. Scheduling only; the arithmetic and its rounding are unchanged.
+set(GIMBAL_KERNEL_SCHED "-fschedule-insns;-fsched-pressure")
+set_source_files_properties(targets/sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2;${GIMBAL_KERNEL_SCHED}")
+set_source_files_properties(targets/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;${GIMBAL_KERNEL_SCHED}")
 # GCC 12 warns falsely (-Wmaybe-uninitialized, -Wuninitialized) inside its AVX-512 intrinsics headers
 # (the _mm512_undefined_* idiom); the same kernel code is checked by these warnings in the other TUs.
 set_source_files_properties(targets/avx512.cpp PROPERTIES COMPILE_OPTIONS
-  "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-mavx2;-mfma;-Wno-maybe-uninitialized;-Wno-uninitialized")
+  "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw;-mavx512vl;-mavx2;-mfma;-Wno-maybe-uninitialized;-Wno-uninitialized;${GIMBAL_KERNEL_SCHED}")
 
 target_include_directories(gimbal
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
