@@ -245,6 +245,48 @@ TEST_P(Matrix, ElementAloneGivesItsBitsInTheBatch) {
   });
 }
 
+// The AVX-512 hot loop runs blocks of batches unchecked and recomputes, checked, a block with an
+// angle outside its fast window (|x| up to about 6434, inside sincos's fast range of 8192 in float;
+// 823550 and 2^20 in double). Angles at and around the window's edges and in the band between the
+// two, in one part of a batch of otherwise ordinary angles (so that other blocks stay unchecked):
+// every element has the bits it has alone (the padded, checked path), and matches the reference.
+TEST_P(Matrix, AnglesAroundTheFastWindowGiveTheirBitsAnywhere) {
+  test::with_type(GetParam().type, [&]<class T>() {
+    constexpr bool is_float = std::is_same_v<T, float>;
+    const double edge = (is_float ? 4096.0 : 524288.0) * std::numbers::pi / 2;  // k = 2^(bits-1)
+    const double limit = is_float ? 8192.0 : 1048576.0;
+    std::vector<T> band;
+    for (double x : {edge - 0.6, edge - 0.2, edge + 0.2, edge + 0.6, edge + 1.0, edge + 3.2, (edge + limit) / 2,
+                     limit - 0.5, limit})
+      for (double sign : {1.0, -1.0}) {
+        const T v = static_cast<T>(sign * x);
+        band.insert(band.end(), {std::nextafter(v, T(0)), v, std::nextafter(v, 2 * v)});
+      }
+    for (const convention& conv : convention::all()) {
+      triples<T> t = test::random_triples<T>(conv, angle_range::ordinary, 3000, seed_of(conv, 11));
+      for (std::size_t k = 0; k < band.size(); ++k) {
+        const std::size_t i = 1100 + 3 * k;
+        (k % 3 == 0 ? t.a : k % 3 == 1 ? t.b : t.c)[i] = band[k];
+      }
+      const std::string where = describe(conv, target(), test::type_name<T>()) + ", angles around the fast window";
+      batch_io<T> whole(t);
+      whole.run(conv, on_target(1));
+      expect_matches_reference(conv, whole, where);
+      std::size_t differences = 0;
+      for (std::size_t i = 0; i < t.size(); i += (i >= 1000 && i < 1400) ? 1 : 37) {
+        const triples<T> one{{t.a[i]}, {t.b[i]}, {t.c[i]}};
+        batch_io<T> alone(one);
+        alone.run(conv, on_target(1));
+        for (std::size_t e = 0; e < 9; ++e)
+          if (test::bits(alone.out[e][0]) != test::bits(whole.out[e][i]) && differences++ < 3)
+            ADD_FAILURE() << where << ": element " << i << " entry " << e << " alone " << alone.out[e][0]
+                          << ", in the batch " << whole.out[e][i];
+      }
+      EXPECT_EQ(differences, 0u) << where;
+    }
+  });
+}
+
 // 1, 2 and all threads (and 3, more than the cores) give the same bits, at sizes on both sides of
 // the serial threshold and of chunk boundaries.
 TEST_P(Matrix, ThreadCountsGiveIdenticalBits) {

@@ -104,25 +104,52 @@ template <class T, class A, class Seq>
   for (auto& e : m) e = xsimd::select(bad, nan, e);
 }
 
-// Computes the 9 entries (row-major) of R_i(a) R_j(b) R_k(c) for one batch.
+// The fast path's reduction, sines and cosines, and product, from x and shift_fast(x) per angle.
 template <class T, class A, class Seq>
-GIMBAL_KERNEL_INLINE void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
+GIMBAL_KERNEL_INLINE void compose_matrix_fast(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> ta,
+                                              batch<T, A> tb, batch<T, A> tc, batch<T, A> (&m)[9]) noexcept {
   using B = batch<T, A>;
-  if (!xsimd::all(in_fast_range<T, A>(a) && in_fast_range<T, A>(b) && in_fast_range<T, A>(c))) [[unlikely]] {
-    compose_matrix_slow<T, A, Seq>(a, b, c, m);
-    return;
-  }
   B ra, rb, rc, sa, ca, sb, cb, sc, cc;
   batch<int_for<T>, A> qa, qb, qc;
-  // Odd permutations negate the sines; reduce_fast folds that into the quadrant for free.
+  // Odd permutations negate the sines; the reduction folds that into the quadrant for free.
   constexpr bool coarse = std::is_same_v<T, float>;  // see compose_matrix_slow
-  reduce_fast<T, A, Seq::odd, coarse>(a, ra, qa);
-  reduce_fast<T, A, Seq::odd, coarse>(b, rb, qb);
-  reduce_fast<T, A, Seq::odd, coarse>(c, rc, qc);
+  reduce_shifted<T, A, Seq::odd, coarse>(a, ta, ra, qa);
+  reduce_shifted<T, A, Seq::odd, coarse>(b, tb, rb, qb);
+  reduce_shifted<T, A, Seq::odd, coarse>(c, tc, rc, qc);
   sincos_from_reduced<T, A, Seq::odd, coarse>(ra, qa, sa, ca);
   sincos_from_reduced<T, A, Seq::odd, coarse>(rb, qb, sb, cb);
   sincos_from_reduced<T, A, Seq::odd, coarse>(rc, qc, sc, cc);
   matrix_from_sincos<T, A, Seq>(sa, ca, sb, cb, sc, cc, m);
+}
+
+// Computes the 9 entries (row-major) of R_i(a) R_j(b) R_k(c) for one batch, checked: a batch with a
+// lane outside the fast range goes to compose_matrix_slow.
+template <class T, class A, class Seq>
+GIMBAL_KERNEL_INLINE void compose_matrix(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
+  if (!xsimd::all(in_fast_range<T, A>(a) && in_fast_range<T, A>(b) && in_fast_range<T, A>(c))) [[unlikely]] {
+    compose_matrix_slow<T, A, Seq>(a, b, c, m);
+    return;
+  }
+  compose_matrix_fast<T, A, Seq>(a, b, c, shift_fast<T, A, Seq::odd>(a), shift_fast<T, A, Seq::odd>(b),
+                                 shift_fast<T, A, Seq::odd>(c), m);
+}
+
+// The same batch unchecked, for the hot loop: no branch, and lanes outside the fast window marked
+// in `flags` (see flag_outside_window) instead. m is compose_matrix's bits if the batch has no such
+// lane, and finite or NaN garbage otherwise (clamp_to_fast_range: never an FP exception), to be
+// replaced by the caller.
+template <class T, class A, class Seq>
+GIMBAL_KERNEL_INLINE void compose_matrix_flagged(batch<T, A> a, batch<T, A> b, batch<T, A> c,
+                                                 batch<int_for<T>, A>& flags, batch<T, A> (&m)[9]) noexcept {
+  a = clamp_to_fast_range<T, A>(a);
+  b = clamp_to_fast_range<T, A>(b);
+  c = clamp_to_fast_range<T, A>(c);
+  const batch<T, A> ta = shift_fast<T, A, Seq::odd>(a), tb = shift_fast<T, A, Seq::odd>(b),
+                    tc = shift_fast<T, A, Seq::odd>(c);
+  flag_outside_window<T, A>(flags, ta);
+  flag_outside_window<T, A>(flags, tb);
+  flag_outside_window<T, A>(flags, tc);
+  compose_matrix_fast<T, A, Seq>(a, b, c, ta, tb, tc, m);
 }
 
 // One chunk: n orientations from a, b, c to out[0..8]. `stream`: use non-temporal stores where the
@@ -155,6 +182,42 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
   T* o[9];
   for (int e = 0; e < 9; ++e) o[e] = out[e];
 
+  // The whole batches from `begin` on; returns the end. On AVX-512, in blocks: a block runs
+  // unchecked (compose_matrix_flagged: no branch per batch), and in the rare block with a lane
+  // outside the fast window (a huge or non-finite angle) every batch is computed again, checked,
+  // over the garbage. A lane gets the same bits either way. Measured (float, N = 32768): 3-5% faster
+  // than the checked loop, whose branch on each batch's angles waits for their loads. SSE2 and AVX2
+  // keep the checked loop: without vrangep and vpternlog the unchecked path's clamp and flags cost
+  // more than the check.
+  auto whole_batches = [&](std::size_t begin, auto store) GIMBAL_LAMBDA_INLINE {
+    const std::size_t end = begin + (n - begin) / W * W;
+    auto checked = [&](std::size_t from, std::size_t to) GIMBAL_LAMBDA_INLINE {
+      for (std::size_t j = from; j < to; j += W) {
+        B m[9];
+        compose_matrix<T, A, Seq>(B::load_unaligned(pa + j), B::load_unaligned(pb + j), B::load_unaligned(pc + j), m);
+        store(j, m);
+      }
+    };
+    if constexpr (is_avx512<A>) {
+      constexpr std::size_t block = 32 * W;
+      for (std::size_t at = begin; at < end;) {
+        const std::size_t stop = end - at > block ? at + block : end;
+        batch<int_for<T>, A> flags(0);
+        for (std::size_t j = at; j < stop; j += W) {
+          B m[9];
+          compose_matrix_flagged<T, A, Seq>(B::load_unaligned(pa + j), B::load_unaligned(pb + j),
+                                            B::load_unaligned(pc + j), flags, m);
+          store(j, m);
+        }
+        if (!none_outside_window<T, A>(flags)) [[unlikely]] checked(at, stop);
+        at = stop;
+      }
+    } else {
+      checked(begin, end);
+    }
+    return end;
+  };
+
   std::size_t i = 0;
   if (stream) {
     const auto phase = reinterpret_cast<std::uintptr_t>(o[0]) % bytes;
@@ -166,19 +229,15 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
       if (head > n) head = n;
       if (head) padded(0, head);
       i = head;
-      for (; i + W <= n; i += W) {
-        B m[9];
-        compose_matrix<T, A, Seq>(B::load_unaligned(pa + i), B::load_unaligned(pb + i), B::load_unaligned(pc + i), m);
-        for (int e = 0; e < 9; ++e) store_stream<T, A>(o[e] + i, m[e]);
-      }
+      i = whole_batches(i, [&](std::size_t at, const B(&m)[9]) GIMBAL_LAMBDA_INLINE {
+        for (int e = 0; e < 9; ++e) store_stream<T, A>(o[e] + at, m[e]);
+      });
       stream_fence<A>();
     }
   }
-  for (; i + W <= n; i += W) {
-    B m[9];
-    compose_matrix<T, A, Seq>(B::load_unaligned(pa + i), B::load_unaligned(pb + i), B::load_unaligned(pc + i), m);
-    for (int e = 0; e < 9; ++e) m[e].store_unaligned(o[e] + i);
-  }
+  i = whole_batches(i, [&](std::size_t at, const B(&m)[9]) GIMBAL_LAMBDA_INLINE {
+    for (int e = 0; e < 9; ++e) m[e].store_unaligned(o[e] + at);
+  });
   if (i < n) padded(i, n - i);
 }
 

@@ -100,9 +100,32 @@ inline auto in_fast_range(batch<T, A> x) noexcept {
   return quiet_abs_le<T, A>(x, sincos_constants<T>::fast_limit);
 }
 
-// Step 1-2: r and the quadrant (in the low bits of an integer batch), valid where in_fast_range.
-// NegateSin: the quadrant is offset by 2 (x + pi), which sincos_from_reduced<NegateSin> turns into
-// -sin(x) and cos(x) at no cost; the magic constant carries the offset.
+// The fast window: lanes with k = round(x * 2/pi) in [-2^(bits-1), 2^(bits-1)), which the matrix
+// kernel's hot loop tests on the bits of x * 2/pi + magic (see flag_outside_window). It lies inside
+// in_fast_range (|k| <= 2^(bits-1) + 2 means |x| < 6440 or 823560), so a lane inside it takes the
+// fast path whether its batch is checked lane by lane (sincos, compose_matrix) or as a whole.
+template <class T>
+struct fast_window {
+  static constexpr int bits = sizeof(T) == 4 ? 13 : 20;
+  // Added to the magic constant so that k + offset is in [0, 2^bits) exactly inside the window: a
+  // multiple of 4, so the quadrant bits do not change, and the rounding to an integer neither.
+  static constexpr T offset = T(std::int64_t{1} << (bits - 1));
+};
+
+// Step 1: x * 2/pi + magic, rounded: its low mantissa bits hold k + fast_window offset (the
+// magic-number trick: the sum's unit in the last place is 1). NegateSin: the quadrant is offset by
+// 2 (x + pi), which sincos_from_reduced<NegateSin> turns into -sin(x) and cos(x) at no cost.
+template <class T, bool NegateSin>
+inline constexpr T shift_magic = sincos_constants<T>::magic + fast_window<T>::offset + (NegateSin ? T(2) : T(0));
+
+template <class T, class A, bool NegateSin = false>
+GIMBAL_KERNEL_INLINE batch<T, A> shift_fast(batch<T, A> x) noexcept {
+  using B = batch<T, A>;
+  return fmadd(x, B(sincos_constants<T>::two_over_pi), B(shift_magic<T, NegateSin>));
+}
+
+// Step 2: r = x - k*pi/2 and the quadrant (in the low bits of an integer batch), valid where
+// in_fast_range, from x and shift_fast<NegateSin>(x).
 // With a real FMA, x - k*g0 is exact for g0 = pi/2 rounded to T, and 3 parts suffice; without,
 // the 4-part split has trailing zeros so that each k*part is exact.
 // AbsoluteOnly: callers that need an absolute error bound only (the float matrix kernel: 1e-6)
@@ -110,12 +133,11 @@ inline auto in_fast_range(batch<T, A> x) noexcept {
 // |x| <= fast_limit), which is far below float's resolution of the results but not a small
 // relative error when r itself is tiny.
 template <class T, class A, bool NegateSin = false, bool AbsoluteOnly = false>
-GIMBAL_KERNEL_INLINE void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& quadrant) noexcept {
+GIMBAL_KERNEL_INLINE void reduce_shifted(batch<T, A> x, batch<T, A> shifted, batch<T, A>& r,
+                                         batch<int_for<T>, A>& quadrant) noexcept {
   using B = batch<T, A>;
   using K = sincos_constants<T>;
-  constexpr T magic = NegateSin ? K::magic + T(2) : K::magic;
-  const B shifted = fmadd(x, B(K::two_over_pi), B(magic));
-  const B k = shifted - B(magic);
+  const B k = shifted - B(shift_magic<T, NegateSin>);
   if constexpr (has_native_fma<A>) {
     r = fnmadd(k, B(K::half_pi_fma[0]), x);
     r = fnmadd(k, B(K::half_pi_fma[1]), r);
@@ -127,6 +149,45 @@ GIMBAL_KERNEL_INLINE void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_f
     r = fnmadd(k, B(K::half_pi[3]), r);
   }
   quadrant = xsimd::bitwise_cast<batch<int_for<T>, A>>(shifted);
+}
+
+// Steps 1-2.
+template <class T, class A, bool NegateSin = false, bool AbsoluteOnly = false>
+GIMBAL_KERNEL_INLINE void reduce_fast(batch<T, A> x, batch<T, A>& r, batch<int_for<T>, A>& quadrant) noexcept {
+  reduce_shifted<T, A, NegateSin, AbsoluteOnly>(x, shift_fast<T, A, NegateSin>(x), r, quadrant);
+}
+
+// For the unchecked path (AVX-512 only): x with |x| > fast_limit (+-Inf included) replaced by
+// +-fast_limit, NaN kept, in one vrangep (the smaller magnitude, with x's sign), which raises no
+// exception for a quiet NaN (SSE's and AVX's min and max do: they would need a compare and a blend
+// more). The result is finite or a quiet NaN, so the fast path's arithmetic on it raises no
+// floating-point exception; lanes it changed (and NaN lanes) fall outside the fast window. Lanes
+// with |x| <= fast_limit keep their bits.
+template <class T, class A>
+GIMBAL_KERNEL_INLINE batch<T, A> clamp_to_fast_range(batch<T, A> x) noexcept {
+  static_assert(is_avx512<A>);
+  using B = batch<T, A>;
+  constexpr T limit = sincos_constants<T>::fast_limit;
+  if constexpr (std::is_same_v<T, float>) return _mm512_range_ps(x, B(limit), 0x6);
+  else return _mm512_range_pd(x, B(limit), 0x6);
+}
+
+// flags |= the bits where shift_fast(x) differs from the window's pattern (one vpternlog): after a
+// block, a flag above the low fast_window::bits means a lane of the block was outside the window
+// (or NaN).
+template <class T, class A>
+GIMBAL_KERNEL_INLINE void flag_outside_window(batch<int_for<T>, A>& flags, batch<T, A> shifted) noexcept {
+  static_assert(is_avx512<A>);
+  using I = batch<int_for<T>, A>;
+  const I pattern(std::bit_cast<int_for<T>>(sincos_constants<T>::magic));
+  flags = _mm512_ternarylogic_epi32(flags, xsimd::bitwise_cast<I>(shifted), pattern, 0xf6);  // a | (b ^ c)
+}
+
+template <class T, class A>
+GIMBAL_KERNEL_INLINE bool none_outside_window(batch<int_for<T>, A> flags) noexcept {
+  using I = batch<int_for<T>, A>;
+  const I high(~((int_for<T>{1} << fast_window<T>::bits) - 1));
+  return xsimd::all((flags & high) == I(0));
 }
 
 // Step 4: sine and cosine of x = quadrant * pi/2 + r (with NegateSin, of the x whose quadrant was
