@@ -186,9 +186,9 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
   // unchecked (compose_matrix_flagged: no branch per batch), and in the rare block with a lane
   // outside the fast window (a huge or non-finite angle) every batch is computed again, checked,
   // over the garbage. A lane gets the same bits either way. Measured (float, N = 32768): 3-5% faster
-  // than the checked loop, whose branch on each batch's angles waits for their loads. SSE2 and AVX2
-  // keep the checked loop: without vrangep and vpternlog the unchecked path's clamp and flags cost
-  // more than the check.
+  // than the checked loop, which branches on every batch's angles (a copy of that loop with the
+  // branch simply removed, not a correct kernel, was 7% faster). SSE2 and AVX2 keep the checked
+  // loop: without vrangep and vpternlog the unchecked path's clamp and flags cost more than the check.
   auto whole_batches = [&](std::size_t begin, auto store) GIMBAL_LAMBDA_INLINE {
     const std::size_t end = begin + (n - begin) / W * W;
     auto checked = [&](std::size_t from, std::size_t to) GIMBAL_LAMBDA_INLINE {
