@@ -20,8 +20,12 @@ add_library(gimbal::gimbal ALIAS gimbal)
 # -fschedule-insns -fsched-pressure: GCC's instruction scheduling before register allocation (off by
 # default on x86), pressure-aware so it does not add spills. It spaces each batch's long dependency
 # chains (reduction, polynomials, products) apart: 1-3% on the AVX-512 matrix kernel, measured in
-# cache and at N=32768. Scheduling only; the arithmetic and its rounding are unchanged.
-set(GIMBAL_KERNEL_SCHED "-fschedule-insns;-fsched-pressure")
+# cache and at N=32768. Scheduling only; the arithmetic and its rounding are unchanged. GCC only
+# (clang, used for the fuzz build, has no such pass and rejects -fsched-pressure).
+set(GIMBAL_KERNEL_SCHED "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(GIMBAL_KERNEL_SCHED "-fschedule-insns;-fsched-pressure")
+endif()
 set_source_files_properties(targets/sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2;${GIMBAL_KERNEL_SCHED}")
 set_source_files_properties(targets/avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;${GIMBAL_KERNEL_SCHED}")
 # GCC 12 warns falsely (-Wmaybe-uninitialized, -Wuninitialized) inside its AVX-512 intrinsics headers
