@@ -41,8 +41,9 @@ struct sincos_constants<float> {
   static constexpr float cos_poly[] = {-0.5f, 4.166664568298827e-2f, -1.388731625493765e-3f, 2.443315711809948e-5f};
   // For callers that need an absolute bound only (AbsoluteOnly): cos(r) = 1 + z (c0 + c1 z + c2 z^2),
   // one multiply-add less. A minimax fit of cos(r) - 1 on |r| <= pi/4 (weighted least squares,
-  // Lawson iterations): 3.2e-8 with exact coefficients; evaluated in float, over every float in
-  // [0, pi/4 * 1.001], 8.9e-8 absolute against 5.2e-8 for cos_poly (tests/test_trig.cpp).
+  // Lawson iterations): 3.2e-8 with exact coefficients; evaluated in float over every float in
+  // [0, pi/4 * 1.001] (a brute-force sweep), 8.9e-8 absolute against 5.2e-8 for cos_poly.
+  // tests/test_matrix.cpp (MatrixCosine) holds the kernels' cosine to 1.5e-7 on every target.
   static constexpr float cos_poly_short[] = {-0.49999894782411125f, 0.04165629463137882f, -0.001359782371661952f};
 };
 
@@ -107,8 +108,9 @@ inline auto in_fast_range(batch<T, A> x) noexcept {
 template <class T>
 struct fast_window {
   static constexpr int bits = sizeof(T) == 4 ? 13 : 20;
-  // Added to the magic constant so that k + offset is in [0, 2^bits) exactly inside the window: a
-  // multiple of 4, so the quadrant bits do not change, and the rounding to an integer neither.
+  // Added to the magic constant so that k + offset is in [0, 2^bits) exactly inside the window. A
+  // multiple of 4, so the quadrant bits are unchanged; small against the magic, whose binade (unit
+  // in the last place 1) the sum stays in, so k and its rounding are unchanged too.
   static constexpr T offset = T(std::int64_t{1} << (bits - 1));
 };
 
