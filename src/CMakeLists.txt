@@ -21,9 +21,10 @@ add_library(gimbal::gimbal ALIAS gimbal)
 # default on x86), pressure-aware so it does not add spills. It spaces each batch's long dependency
 # chains (reduction, polynomials, products) apart: 1-3% on the AVX-512 matrix kernel, measured in
 # cache and at N=32768. Scheduling only; the arithmetic and its rounding are unchanged. GCC only
-# (clang, used for the fuzz build, has no such pass and rejects -fsched-pressure).
+# (clang, used for the fuzz build, has no such pass and rejects -fsched-pressure), and not in
+# sanitizer builds, where speed is not the point and the pass costs compile time on instrumented code.
 set(GIMBAL_KERNEL_SCHED "")
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(GIMBAL_KERNEL_SCHED "-fschedule-insns;-fsched-pressure")
 endif()
 set_source_files_properties(targets/sse2.cpp PROPERTIES COMPILE_OPTIONS "-msse2;${GIMBAL_KERNEL_SCHED}")
