@@ -1,6 +1,7 @@
 // gimbal::euler_to_matrix: validation, the kernel for the convention, the split over threads.
 #include "gimbal/matrix.hpp"
 
+#include <cstdint>
 #include <utility>
 
 #include "dispatch.hpp"
@@ -25,12 +26,20 @@ void euler_to_matrix(const convention& conv, std::span<const std::type_identity_
     detail::require_count(fn, in, n, "a");
     detail::require_data(fn, in);
   }
+  std::uintptr_t starts[12];  // the 9 outputs, then the 3 inputs
   for (int e = 0; e < 9; ++e) {
     const detail::arg o(plane_names[e], out[e]);
     detail::require_count(fn, o, n, "a");
     detail::require_data(fn, o);
-    for (const auto& in : inputs) detail::require_disjoint(fn, o, in);
-    for (int f = 0; f < e; ++f) detail::require_disjoint(fn, o, detail::arg(plane_names[f], out[f]));
+    starts[e] = o.begin();
+  }
+  for (int k = 0; k < 3; ++k) starts[9 + k] = inputs[k].begin();
+  if (detail::any_output_overlaps(starts, 9, 12, n * sizeof(T))) [[unlikely]] {
+    for (int e = 0; e < 9; ++e) {  // which pair, for the message
+      const detail::arg o(plane_names[e], out[e]);
+      for (const auto& in : inputs) detail::require_disjoint(fn, o, in);
+      for (int f = 0; f < e; ++f) detail::require_disjoint(fn, o, detail::arg(plane_names[f], out[f]));
+    }
   }
   const detail::kernel_table& table = detail::select_table(options.target);
 

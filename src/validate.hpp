@@ -26,13 +26,46 @@ struct arg {
 
 [[noreturn]] void fail(const char* function, const std::string& what);
 
+// The failures' messages, out of line and cold: the checks below are inline, so that a call's
+// few dozen of them (euler_to_matrix checks 63 pairs of spans) cost a few instructions each
+// rather than a function call each (measured: 3000 instructions, ~200 ns, per call of any size).
+[[noreturn, gnu::cold]] void fail_count(const char* function, const arg& x, std::size_t n, const char* reference);
+[[noreturn, gnu::cold]] void fail_data(const char* function, const arg& x);
+[[noreturn, gnu::cold]] void fail_overlap(const char* function, const arg& out, const arg& other);
+[[noreturn, gnu::cold]] void fail_partial_overlap(const char* function, const arg& out, const arg& in);
+
+inline bool overlap(const arg& x, const arg& y) noexcept {
+  return x.count != 0 && y.count != 0 && x.begin() < y.end() && y.begin() < x.end();
+}
+
 // `x` must have exactly `n` elements (`reference` names what n comes from, e.g. "a").
-void require_count(const char* function, const arg& x, std::size_t n, const char* reference);
+inline void require_count(const char* function, const arg& x, std::size_t n, const char* reference) {
+  if (x.count != n) [[unlikely]] fail_count(function, x, n, reference);
+}
 // A non-empty span must not have a null data pointer.
-void require_data(const char* function, const arg& x);
+inline void require_data(const char* function, const arg& x) {
+  if (x.count != 0 && x.data == nullptr) [[unlikely]] fail_data(function, x);
+}
 // The byte ranges of `out` and `other` must not overlap at all.
-void require_disjoint(const char* function, const arg& out, const arg& other);
+inline void require_disjoint(const char* function, const arg& out, const arg& other) {
+  if (overlap(out, other)) [[unlikely]] fail_overlap(function, out, other);
+}
 // The byte ranges must either be identical (in place) or not overlap.
-void require_same_or_disjoint(const char* function, const arg& out, const arg& in);
+inline void require_same_or_disjoint(const char* function, const arg& out, const arg& in) {
+  if (out.begin() == in.begin() && out.count == in.count) return;
+  if (overlap(out, in)) [[unlikely]] fail_partial_overlap(function, out, in);
+}
+
+// For spans of one length: true if one of the first `outputs` byte ranges [at[k], at[k] + bytes)
+// overlaps a range after it in `at` (ranges of equal length overlap exactly when their starts
+// are less than a length apart). The cheap test that lets a call check all its pairs at once and
+// run the per-pair checks, for their message, only when it fails.
+inline bool any_output_overlaps(const std::uintptr_t* at, std::size_t outputs, std::size_t total,
+                                std::size_t bytes) noexcept {
+  bool clash = false;
+  for (std::size_t k = 0; k < outputs; ++k)
+    for (std::size_t j = k + 1; j < total; ++j) clash |= (at[k] > at[j] ? at[k] - at[j] : at[j] - at[k]) < bytes;
+  return bytes != 0 && clash;
+}
 
 }  // namespace gimbal::detail
