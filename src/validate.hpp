@@ -60,12 +60,16 @@ inline void require_same_or_disjoint(const char* function, const arg& out, const
 // overlaps a range after it in `at` (ranges of equal length overlap exactly when their starts
 // are less than a length apart). The cheap test that lets a call check all its pairs at once and
 // run the per-pair checks, for their message, only when it fails.
+// Branch-free: -bytes < d < bytes exactly when d + bytes - 1 < 2 bytes - 1 in unsigned arithmetic
+// (byte counts of real spans are far below 2^63).
 inline bool any_output_overlaps(const std::uintptr_t* at, std::size_t outputs, std::size_t total,
                                 std::size_t bytes) noexcept {
+  if (bytes == 0) return false;
+  const std::uintptr_t bias = bytes - 1, width = 2 * bytes - 1;
   bool clash = false;
   for (std::size_t k = 0; k < outputs; ++k)
-    for (std::size_t j = k + 1; j < total; ++j) clash |= (at[k] > at[j] ? at[k] - at[j] : at[j] - at[k]) < bytes;
-  return bytes != 0 && clash;
+    for (std::size_t j = k + 1; j < total; ++j) clash |= at[k] - at[j] + bias < width;
+  return clash;
 }
 
 }  // namespace gimbal::detail
