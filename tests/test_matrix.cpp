@@ -593,6 +593,27 @@ TEST_P(Matrix, AcceptsAdjacentSpans) {
   });
 }
 
+// Inputs may share memory (only outputs are checked for overlap): a, b and c as one span, and as
+// spans shifted by one element within one buffer, give the bits of separate copies.
+TEST_P(Matrix, AcceptsInputsThatShareMemory) {
+  test::with_type(GetParam().type, [&]<class T>() {
+    const std::size_t n = 61;
+    const triples<T> t = test::random_triples<T>(yaw_pitch_roll, angle_range::ordinary, n + 2, 21);
+    const std::vector<T>& shared = t.a;
+    for (std::size_t shift : {std::size_t{0}, std::size_t{1}}) {
+      const std::span<const T> a(shared.data(), n), b(shared.data() + shift, n), c(shared.data() + 2 * shift, n);
+      gimbal::matrix_buffer<T> out(n);
+      ASSERT_NO_THROW(euler_to_matrix<T>(yaw_pitch_roll, a, b, c, out.planes(), on_target()));
+      const triples<T> copies{{a.begin(), a.end()}, {b.begin(), b.end()}, {c.begin(), c.end()}};
+      batch_io<T> expected(copies);
+      expected.run(yaw_pitch_roll, on_target());
+      for (std::size_t e = 0; e < 9; ++e)
+        for (std::size_t i = 0; i < n; ++i)
+          ASSERT_EQ(test::bits(out[e][i]), test::bits(expected.out[e][i])) << "shift " << shift << " entry " << e;
+    }
+  });
+}
+
 INSTANTIATE_TEST_SUITE_P(Targets, Matrix, testing::ValuesIn(test::supported_targets_and_types()),
                          test::target_and_type_name);
 

@@ -17,7 +17,8 @@ namespace gimbal {
 //   R is active, right-handed, for column vectors (v' = R v), row-major in the 9 planes.
 // - Any n >= 0; spans need no alignment. All 12 spans must have the same size, no data pointer may
 //   be null while the size is non-zero, and no output may overlap an input or another output:
-//   otherwise std::invalid_argument is thrown before anything is written.
+//   otherwise std::invalid_argument is thrown before anything is written. Inputs may share memory
+//   (a, b and c may even be one span).
 // - Accuracy, for every finite angle (up to 3.4e38 in float, 1.8e308 in double), against the exact
 //   matrix (measured by tests/test_matrix.cpp against gimbal::reference): every entry within 1e-6
 //   (float) / 1e-14 (double) absolute; float matrices have |R^T R - I| <= 2e-6 entrywise.
