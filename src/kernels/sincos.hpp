@@ -192,6 +192,35 @@ GIMBAL_KERNEL_INLINE bool none_outside_window(batch<int_for<T>, A> flags) noexce
   return xsimd::all((flags & high) == I(0));
 }
 
+namespace detail_avx512 {
+// Lanes whose integer has bit 0 set, as a mask register.
+template <class T, class A>
+GIMBAL_KERNEL_INLINE auto low_bit_set(batch<int_for<T>, A> q) noexcept {
+  if constexpr (std::is_same_v<T, float>) return _mm512_test_epi32_mask(q, batch<int_for<T>, A>(1));
+  else return _mm512_test_epi64_mask(q, batch<int_for<T>, A>(1));
+}
+// m ? x : y per lane.
+template <class T, class A, class Mask>
+GIMBAL_KERNEL_INLINE batch<T, A> blend(Mask m, batch<T, A> x, batch<T, A> y) noexcept {
+  if constexpr (std::is_same_v<T, float>) return _mm512_mask_blend_ps(m, y, x);
+  else return _mm512_mask_blend_pd(m, y, x);
+}
+// m ? x ^ bits : y per lane (one masked xor).
+template <class T, class A, class Mask>
+GIMBAL_KERNEL_INLINE batch<T, A> xor_where(Mask m, batch<T, A> x, batch<T, A> bits, batch<T, A> y) noexcept {
+  if constexpr (std::is_same_v<T, float>) return _mm512_mask_xor_ps(y, m, x, bits);
+  else return _mm512_mask_xor_pd(y, m, x, bits);
+}
+// x ^ (from & mask), or with Invert x ^ (~from & mask): one vpternlog.
+template <class T, class A, bool Invert>
+GIMBAL_KERNEL_INLINE batch<T, A> xor_sign_from(batch<T, A> x, batch<T, A> from, batch<T, A> mask) noexcept {
+  using I = batch<int_for<T>, A>;
+  constexpr int table = Invert ? 0xd2 : 0x78;  // a ^ (~b & c), a ^ (b & c) for a = 0xf0, b = 0xcc, c = 0xaa
+  return xsimd::bitwise_cast<batch<T, A>>(I(_mm512_ternarylogic_epi32(
+      xsimd::bitwise_cast<I>(x), xsimd::bitwise_cast<I>(from), xsimd::bitwise_cast<I>(mask), table)));
+}
+}  // namespace detail_avx512
+
 // Step 4: sine and cosine of x = quadrant * pi/2 + r (with NegateSin, of the x whose quadrant was
 // offset by 2 in reduce_fast: -sin(x) and cos(x)). AbsoluteOnly (float): the shorter cosine
 // polynomial, cos_poly_short.
@@ -207,9 +236,22 @@ GIMBAL_KERNEL_INLINE void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A
   B c;
   if constexpr (AbsoluteOnly && std::is_same_v<T, float>) c = fmadd(horner<T, A>(z, K::cos_poly_short), z, B(T(1)));
   else c = fmadd(horner<T, A>(z, K::cos_poly), z, B(T(1)));
+  const B sign_mask(T(-0.0));
+  if constexpr (is_avx512<A>) {
+    // The same values in 6 instructions instead of 9, with mask registers: a test of bit 0 gives
+    // the odd lanes; the cosine's sign for quadrant q is bit 1 of q + 1, which equals bit 1 of q
+    // with the odd lanes flipped, and the flip goes into the select (odd ? -s : c, one masked
+    // xor). NegateSin (quadrant offset by 2) inverts that bit for the cosine: the ternary logic's
+    // other table (a ^ (~b & c) instead of a ^ (b & c)).
+    using namespace detail_avx512;
+    const auto odd = low_bit_set<T, A>(quadrant);
+    const B bit1 = xsimd::bitwise_cast<B>(quadrant << (bits - 2));  // bit 1 of quadrant at the sign
+    sin_out = xor_sign_from<T, A, false>(blend<T, A>(odd, c, s), bit1, sign_mask);
+    cos_out = xor_sign_from<T, A, NegateSin>(xor_where<T, A>(odd, s, sign_mask, c), bit1, sign_mask);
+    return;
+  }
   // Odd quadrants swap sine and cosine (quadrant bit 0 moved to the sign bit selects); sin is
   // negated in quadrants 2, 3 and cos in 1, 2 (bit 1 of quadrant, resp. quadrant + 1).
-  const B sign_mask(T(-0.0));
   const B odd = xsimd::bitwise_cast<B>(quadrant << (bits - 1));
   const B sin_sign = xsimd::bitwise_cast<B>(quadrant << (bits - 2)) & sign_mask;
   // cos(x) = sin(x + pi/2); with NegateSin the quadrant already holds 2 more than x's, which
