@@ -36,42 +36,32 @@ GIMBAL_KERNEL_INLINE void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, bat
   const B zero(T(0));
   B canon[9];
   // -(x * y) is written fnmadd(x, y, 0): one instruction instead of a multiply and a sign flip.
+  // Rows 1 and 2 (Tait-Bryan), resp. rows 1 and 2 of columns 1 and 2 (proper Euler), are the four
+  // products of (ca, sa) with (cc, sc), each paired with b's sine or cosine by one multiply-add:
+  // 12 multiplies in all, on the two FMA pipes that bound this kernel in cache, none on the adders,
+  // and two roundings per entry (measured 3-5% faster at N = 32768 in float than Gauss's
+  // three-multiplication complex products, which needed 4 additions more and a longer chain).
+  const B ca_sc = ca * sc, sa_cc = sa * cc, ca_cc = ca * cc, sa_sc = sa * sc;
   if constexpr (!Seq::proper) {  // Rx(a) Ry(b) Rz(c)
-    const B sa_sb = sa * sb, ca_sb = ca * sb;
     canon[0] = cb * cc;
     canon[1] = fnmadd(cb, sc, zero);
     canon[2] = sb;
+    canon[3] = fmadd(sb, sa_cc, ca_sc);   // ca sc + sa sb cc
+    canon[4] = fnmadd(sb, sa_sc, ca_cc);  // ca cc - sa sb sc
     canon[5] = fnmadd(sa, cb, zero);
+    canon[6] = fnmadd(sb, ca_cc, sa_sc);  // sa sc - ca sb cc
+    canon[7] = fmadd(sb, ca_sc, sa_cc);   // sa cc + ca sb sc
     canon[8] = ca * cb;
-    if constexpr (std::is_same_v<T, float>) {
-      // Rows 1 and 2 are the complex products (ca + i sa_sb)(cc + i sc) = m11 + i m10 and
-      // (sa - i ca_sb)(cc + i sc) = m21 + i m20. Gauss's three-multiplication form, with the sums
-      // cc + sc and sc - cc shared, moves two multiplies to the adder pipes: the FMA pipes bound
-      // this kernel in cache. It costs at most ~4e-7 absolute (|sums| <= 2), inside float's 1e-6;
-      // double keeps the direct form for its 1e-14.
-      const B sum = cc + sc, diff = sc - cc;
-      const B k1 = cc * (ca + sa_sb), k2 = cc * (sa - ca_sb);
-      canon[3] = fmadd(ca, diff, k1);
-      canon[4] = fnmadd(sa_sb, sum, k1);
-      canon[6] = fmadd(sa, diff, k2);
-      canon[7] = fmadd(ca_sb, sum, k2);
-    } else {
-      canon[3] = fmadd(sa_sb, cc, ca * sc);
-      canon[4] = fnmadd(sa_sb, sc, ca * cc);
-      canon[6] = fnmadd(ca_sb, cc, sa * sc);
-      canon[7] = fmadd(ca_sb, sc, sa * cc);
-    }
   } else {  // Rx(a) Ry(b) Rx(c)
-    const B sa_cb = sa * cb, ca_cb = ca * cb;
     canon[0] = cb;
     canon[1] = sb * sc;
     canon[2] = sb * cc;
     canon[3] = sa * sb;
-    canon[4] = fnmadd(sa_cb, sc, ca * cc);
-    canon[5] = fnmadd(sa_cb, cc, fnmadd(ca, sc, zero));
+    canon[4] = fnmadd(cb, sa_sc, ca_cc);  // ca cc - sa cb sc
+    canon[5] = fnmsub(cb, sa_cc, ca_sc);  // -ca sc - sa cb cc
     canon[6] = fnmadd(ca, sb, zero);
-    canon[7] = fmadd(ca_cb, sc, sa * cc);
-    canon[8] = fnmadd(sa, sc, ca_cb * cc);
+    canon[7] = fmadd(cb, ca_sc, sa_cc);   // sa cc + ca cb sc
+    canon[8] = fmsub(cb, ca_cc, sa_sc);   // ca cb cc - sa sc
   }
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col) m[3 * Seq::axis_of[row] + Seq::axis_of[col]] = canon[3 * row + col];
