@@ -136,9 +136,7 @@ GIMBAL_KERNEL_INLINE void compose_matrix_flagged(batch<T, A> a, batch<T, A> b, b
   c = clamp_to_fast_range<T, A>(c);
   const batch<T, A> ta = shift_fast<T, A, Seq::odd>(a), tb = shift_fast<T, A, Seq::odd>(b),
                     tc = shift_fast<T, A, Seq::odd>(c);
-  flag_outside_window<T, A>(flags, ta);
-  flag_outside_window<T, A>(flags, tb);
-  flag_outside_window<T, A>(flags, tc);
+  flag_outside_window<T, A>(flags, ta, tb, tc);
   compose_matrix_fast<T, A, Seq>(a, b, c, ta, tb, tc, m);
 }
 
@@ -199,7 +197,7 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
                                             B::load_unaligned(pc + j), flags, m);
           store(j, m);
         }
-        if (!none_outside_window<T, A>(flags)) [[unlikely]] checked(at, stop);
+        if (!all_inside_window<T, A>(flags)) [[unlikely]] checked(at, stop);
         at = stop;
       }
     } else {

@@ -174,22 +174,29 @@ GIMBAL_KERNEL_INLINE batch<T, A> clamp_to_fast_range(batch<T, A> x) noexcept {
   else return _mm512_range_pd(x, B(limit), 0x6);
 }
 
-// flags |= the bits where shift_fast(x) differs from the window's pattern (one vpternlog): after a
-// block, a flag above the low fast_window::bits means a lane of the block was outside the window
-// (or NaN).
+// flags |= the bit patterns of shift_fast(x) for a batch's three angles (a vpternlog and a vpor);
+// after a block, all_inside_window(flags) tells whether every lane of the block was inside the fast
+// window. An OR of the patterns suffices because the angles went through clamp_to_fast_range
+// first: |x| <= fast_limit puts shift_fast(x) in (magic - 2^bits, magic + 2^(bits+1)) (float:
+// magic - 1121 to magic + 9314). Inside the window a pattern is the magic's bits plus some of the
+// low `bits` bits, and an OR of such patterns keeps that form. Above the window a lane sets bit
+// `bits`, which no pattern of the window has; below it (magic - d, 0 < d < 2^bits) it sets every
+// bit from `bits` to the one under the magic's top mantissa bit; a NaN sets exponent bits the
+// magic lacks. Each of those survives the OR and fails the test.
 template <class T, class A>
-GIMBAL_KERNEL_INLINE void flag_outside_window(batch<int_for<T>, A>& flags, batch<T, A> shifted) noexcept {
+GIMBAL_KERNEL_INLINE void flag_outside_window(batch<int_for<T>, A>& flags, batch<T, A> ta, batch<T, A> tb,
+                                              batch<T, A> tc) noexcept {
   static_assert(is_avx512<A>);
   using I = batch<int_for<T>, A>;
-  const I pattern(std::bit_cast<int_for<T>>(sincos_constants<T>::magic));
-  flags = _mm512_ternarylogic_epi32(flags, xsimd::bitwise_cast<I>(shifted), pattern, 0xf6);  // a | (b ^ c)
+  flags = _mm512_ternarylogic_epi32(flags, xsimd::bitwise_cast<I>(ta), xsimd::bitwise_cast<I>(tb), 0xfe);  // a | b | c
+  flags = flags | xsimd::bitwise_cast<I>(tc);
 }
 
 template <class T, class A>
-GIMBAL_KERNEL_INLINE bool none_outside_window(batch<int_for<T>, A> flags) noexcept {
+GIMBAL_KERNEL_INLINE bool all_inside_window(batch<int_for<T>, A> flags) noexcept {
   using I = batch<int_for<T>, A>;
   const I high(~((int_for<T>{1} << fast_window<T>::bits) - 1));
-  return xsimd::all((flags & high) == I(0));
+  return xsimd::all((flags & high) == I(std::bit_cast<int_for<T>>(sincos_constants<T>::magic)));
 }
 
 namespace detail_avx512 {
