@@ -41,8 +41,9 @@ GIMBAL_KERNEL_INLINE void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, bat
   // 12 multiplies in all, on the two FMA pipes that bound this kernel in cache, none on the adders,
   // and two roundings per entry (measured 3-5% faster at N = 32768 in float than Gauss's
   // three-multiplication complex products, which needed 4 additions more and a longer chain).
-  const B ca_sc = ca * sc, sa_cc = sa * cc, ca_cc = ca * cc, sa_sc = sa * sc;
+  const B ca_cc = ca * cc, sa_cc = sa * cc;
   if constexpr (!Seq::proper) {  // Rx(a) Ry(b) Rz(c)
+    const B ca_sc = ca * sc, sa_sc = sa * sc;
     canon[0] = cb * cc;
     canon[1] = fnmadd(cb, sc, zero);
     canon[2] = sb;
@@ -52,16 +53,17 @@ GIMBAL_KERNEL_INLINE void matrix_from_sincos(batch<T, A> sa, batch<T, A> ca, bat
     canon[6] = fnmadd(sb, ca_cc, sa_sc);  // sa sc - ca sb cc
     canon[7] = fmadd(sb, ca_sc, sa_cc);   // sa cc + ca sb sc
     canon[8] = ca * cb;
-  } else {  // Rx(a) Ry(b) Rx(c)
+  } else {  // Rx(a) Ry(b) Rx(c), with the sine products negated so that every entry is one fmadd/fnmadd
+    const B minus_ca_sc = fnmadd(ca, sc, zero), minus_sa_sc = fnmadd(sa, sc, zero);
     canon[0] = cb;
     canon[1] = sb * sc;
     canon[2] = sb * cc;
     canon[3] = sa * sb;
-    canon[4] = fnmadd(cb, sa_sc, ca_cc);  // ca cc - sa cb sc
-    canon[5] = fnmsub(cb, sa_cc, ca_sc);  // -ca sc - sa cb cc
+    canon[4] = fmadd(cb, minus_sa_sc, ca_cc);   // ca cc - sa cb sc
+    canon[5] = fnmadd(cb, sa_cc, minus_ca_sc);  // -ca sc - sa cb cc
     canon[6] = fnmadd(ca, sb, zero);
-    canon[7] = fmadd(cb, ca_sc, sa_cc);   // sa cc + ca cb sc
-    canon[8] = fmsub(cb, ca_cc, sa_sc);   // ca cb cc - sa sc
+    canon[7] = fnmadd(cb, minus_ca_sc, sa_cc);  // sa cc + ca cb sc
+    canon[8] = fmadd(cb, ca_cc, minus_sa_sc);   // ca cb cc - sa sc
   }
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 3; ++col) m[3 * Seq::axis_of[row] + Seq::axis_of[col]] = canon[3 * row + col];

@@ -79,34 +79,6 @@ inline batch<T, A> fnmadd(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept 
   }
 }
 
-// a * b - c.
-template <class T, class A>
-inline batch<T, A> fmsub(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept {
-  if constexpr (is_avx512<A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm512_fmsub_ps(a, b, c);
-    else return _mm512_fmsub_pd(a, b, c);
-  } else if constexpr (is_avx2_fma<A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm256_fmsub_ps(a, b, c);
-    else return _mm256_fmsub_pd(a, b, c);
-  } else {
-    return a * b - c;
-  }
-}
-
-// -(a * b) - c.
-template <class T, class A>
-inline batch<T, A> fnmsub(batch<T, A> a, batch<T, A> b, batch<T, A> c) noexcept {
-  if constexpr (is_avx512<A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm512_fnmsub_ps(a, b, c);
-    else return _mm512_fnmsub_pd(a, b, c);
-  } else if constexpr (is_avx2_fma<A>) {
-    if constexpr (std::is_same_v<T, float>) return _mm256_fnmsub_ps(a, b, c);
-    else return _mm256_fnmsub_pd(a, b, c);
-  } else {
-    return (a * b + c) ^ batch<T, A>(T(-0.0));  // -(a * b + c): rounding is symmetric
-  }
-}
-
 // -x by flipping the sign bit. Not xsimd 8.1's unary minus: on AVX-512 it is 0 - x, which gives
 // +0 for x = +0 instead of -0 (and a lane's bits then depended on which path it took).
 template <class T, class A>
