@@ -126,16 +126,12 @@ inline batch<T, A> blend_bits(batch<T, A> m, batch<T, A> x, batch<T, A> y) noexc
   return (x & m) | (y & ~m);  // not xsimd::bitwise_andnot: its operand order differs between archs
 }
 
-// Per lane: the sign bit of `selector` set ? if_set : if_clear. One instruction on AVX2 (blendv)
-// and AVX-512 (movepi -> mask, masked blend).
+// Per lane: the sign bit of `selector` set ? if_set : if_clear. One instruction on AVX2 (blendv).
+// SSE2 and AVX2 only: AVX-512 code selects with mask registers (sincos.hpp, detail_avx512).
 template <class T, class A>
 inline batch<T, A> select_by_sign(batch<T, A> selector, batch<T, A> if_set, batch<T, A> if_clear) noexcept {
-  if constexpr (is_avx512<A>) {
-    if constexpr (std::is_same_v<T, float>)
-      return _mm512_mask_blend_ps(_mm512_movepi32_mask(_mm512_castps_si512(selector)), if_clear, if_set);
-    else
-      return _mm512_mask_blend_pd(_mm512_movepi64_mask(_mm512_castpd_si512(selector)), if_clear, if_set);
-  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+  static_assert(!is_avx512<A>);
+  if constexpr (std::is_base_of_v<xsimd::avx, A>) {
     if constexpr (std::is_same_v<T, float>) return _mm256_blendv_ps(if_clear, if_set, selector);
     else return _mm256_blendv_pd(if_clear, if_set, selector);
   } else {

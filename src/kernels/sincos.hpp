@@ -255,17 +255,17 @@ GIMBAL_KERNEL_INLINE void sincos_from_reduced(batch<T, A> r, batch<int_for<T>, A
     const B bit1 = xsimd::bitwise_cast<B>(quadrant << (bits - 2));  // bit 1 of quadrant at the sign
     sin_out = xor_sign_from<T, A, false>(blend<T, A>(odd, c, s), bit1, sign_mask);
     cos_out = xor_sign_from<T, A, NegateSin>(xor_where<T, A>(odd, s, sign_mask, c), bit1, sign_mask);
-    return;
+  } else {
+    // Odd quadrants swap sine and cosine (quadrant bit 0 moved to the sign bit selects); sin is
+    // negated in quadrants 2, 3 and cos in 1, 2 (bit 1 of quadrant, resp. quadrant + 1).
+    const B odd = xsimd::bitwise_cast<B>(quadrant << (bits - 1));
+    const B sin_sign = xsimd::bitwise_cast<B>(quadrant << (bits - 2)) & sign_mask;
+    // cos(x) = sin(x + pi/2); with NegateSin the quadrant already holds 2 more than x's, which
+    // the sine wants (sin(x + pi) = -sin x) and the cosine must not (cos(x + pi) = -cos x).
+    const B cos_sign = xsimd::bitwise_cast<B>((quadrant + I(NegateSin ? 3 : 1)) << (bits - 2)) & sign_mask;
+    sin_out = select_by_sign(odd, c, s) ^ sin_sign;
+    cos_out = select_by_sign(odd, s, c) ^ cos_sign;
   }
-  // Odd quadrants swap sine and cosine (quadrant bit 0 moved to the sign bit selects); sin is
-  // negated in quadrants 2, 3 and cos in 1, 2 (bit 1 of quadrant, resp. quadrant + 1).
-  const B odd = xsimd::bitwise_cast<B>(quadrant << (bits - 1));
-  const B sin_sign = xsimd::bitwise_cast<B>(quadrant << (bits - 2)) & sign_mask;
-  // cos(x) = sin(x + pi/2); with NegateSin the quadrant already holds 2 more than x's, which
-  // the sine wants (sin(x + pi) = -sin x) and the cosine must not (cos(x + pi) = -cos x).
-  const B cos_sign = xsimd::bitwise_cast<B>((quadrant + I(NegateSin ? 3 : 1)) << (bits - 2)) & sign_mask;
-  sin_out = select_by_sign(odd, c, s) ^ sin_sign;
-  cos_out = select_by_sign(odd, s, c) ^ cos_sign;
 }
 
 // The whole sincos for any input: the fast path, plus the exact reduction for the lanes outside it.
