@@ -1,8 +1,8 @@
 // gimbal::sincos on every target, float and double, against std::sin/std::cos in double:
 // ulp error on random, hard (near multiples of pi/2), special and huge arguments; NaN and Inf;
-// tails; lane independence; thread counts; argument checks. The bound is trig.hpp's: 2 ulp.
-// Float results are compared with the correctly rounded value (the double result rounded to float),
-// double results with std::sin / std::cos. The largest error seen is printed.
+// tails; lane independence; thread counts; argument checks. The bound is trig.hpp's, per target
+// (tests/ulp.hpp), in real-valued ulps against a wider reference: std::sin / std::cos in double for
+// float results, in long double for double results. The largest error seen is printed.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,15 +13,15 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "gimbal/trig.hpp"
 #include "support.hpp"
+#include "ulp.hpp"
 
 namespace gimbal {
 namespace {
-
-constexpr std::uint64_t max_ulp = 2;  // include/gimbal/trig.hpp
 
 class Sincos : public testing::TestWithParam<test::target_and_type> {
  protected:
@@ -37,32 +37,40 @@ class Sincos : public testing::TestWithParam<test::target_and_type> {
     c.assign(x.size(), T(-7));
     sincos<T>(x, s, c, on_target(threads));
   }
-  // Every result within max_ulp; returns the largest distance seen. `what` names the input set.
+  // Every result within the target's bound; returns the largest error seen, in ulps. `what` names
+  // the input set.
   template <class T>
-  std::uint64_t check_ulp(const std::vector<T>& x, const char* what) const {
+  double check_ulp(const std::vector<T>& x, const char* what) const {
+    using W = std::conditional_t<sizeof(T) == 4, double, long double>;
+    const double bound = ulp::sincos_bound(GetParam().target);
     std::vector<T> s, c;
     run(x, s, c);
-    std::uint64_t worst = 0;
+    double worst = 0;
     std::size_t failures = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      const double xd = x[i];
-      const T want_s = static_cast<T>(std::sin(xd)), want_c = static_cast<T>(std::cos(xd));
-      const std::uint64_t ds = test::ulp_distance(s[i], want_s), dc = test::ulp_distance(c[i], want_c);
-      worst = std::max({worst, ds, dc});
-      if ((ds > max_ulp || dc > max_ulp) && failures++ < 5)
+      const W xw = x[i];
+      const W want_s = std::sin(xw), want_c = std::cos(xw);
+      // A NaN reference (x NaN or infinite) wants a NaN result; a NaN anywhere else fails.
+      const auto err = [](T got, W want) {
+        if (std::isnan(want) || std::isnan(got)) return std::isnan(want) && std::isnan(got) ? 0.0 : INFINITY;
+        return ulp::error<T, W>(got, want);
+      };
+      const double es = err(s[i], want_s), ec = err(c[i], want_c);
+      worst = std::max({worst, es, ec});
+      if (!(es <= bound && ec <= bound) && failures++ < 5)
         ADD_FAILURE() << target_name(GetParam().target) << " " << test::type_name<T>() << ", " << what << ": x = "
                       << std::hexfloat << x[i] << std::defaultfloat << " (" << x[i] << "): sin " << s[i] << " vs "
-                      << want_s << " (" << ds << " ulp), cos " << c[i] << " vs " << want_c << " (" << dc << " ulp)";
+                      << static_cast<double>(want_s) << " (" << es << " ulp), cos " << c[i] << " vs "
+                      << static_cast<double>(want_c) << " (" << ec << " ulp), bound " << bound << " ulp";
     }
     EXPECT_EQ(failures, 0u) << what;
-    std::printf("[ measured ] sincos %s %s, %s: max %llu ulp over %zu arguments\n",
-                std::string(target_name(GetParam().target)).c_str(), test::type_name<T>(), what,
-                static_cast<unsigned long long>(worst), x.size());
+    std::printf("[ measured ] sincos %s %s, %s: max %.3f ulp over %zu arguments\n",
+                std::string(target_name(GetParam().target)).c_str(), test::type_name<T>(), what, worst, x.size());
     return worst;
   }
 };
 
-TEST_P(Sincos, WithinTwoUlpUpTo1e4) {
+TEST_P(Sincos, WithinDocumentedUlpUpTo1e4) {
   test::with_type(GetParam().type, [&]<class T>() {
     std::mt19937_64 rng(31);
     std::uniform_real_distribution<double> small(-std::numbers::pi, std::numbers::pi), wide(-1e4, 1e4);
@@ -74,7 +82,7 @@ TEST_P(Sincos, WithinTwoUlpUpTo1e4) {
 
 // The hard cases of a Cody-Waite reduction: the representable values nearest k*pi/2 (where the
 // result is tiny and its ulp too), with their neighbours, over the whole fast range and past it.
-TEST_P(Sincos, WithinTwoUlpNearMultiplesOfHalfPi) {
+TEST_P(Sincos, WithinDocumentedUlpNearMultiplesOfHalfPi) {
   test::with_type(GetParam().type, [&]<class T>() {
     const long k_max = std::is_same_v<T, float> ? 6000 : 700000;  // past fast_limit in both types
     const long step = std::is_same_v<T, float> ? 1 : 61;
@@ -95,7 +103,7 @@ TEST_P(Sincos, WithinTwoUlpNearMultiplesOfHalfPi) {
 }
 
 // Log-uniform over every magnitude, from subnormal to the largest finite value, both signs.
-TEST_P(Sincos, WithinTwoUlpAtEveryMagnitude) {
+TEST_P(Sincos, WithinDocumentedUlpAtEveryMagnitude) {
   test::with_type(GetParam().type, [&]<class T>() {
     std::mt19937_64 rng(32);
     const double lo = std::log2(static_cast<double>(std::numeric_limits<T>::denorm_min()));
@@ -115,7 +123,7 @@ TEST_P(Sincos, WithinTwoUlpAtEveryMagnitude) {
   });
 }
 
-TEST_P(Sincos, WithinTwoUlpAtSpecialValues) {
+TEST_P(Sincos, WithinDocumentedUlpAtSpecialValues) {
   test::with_type(GetParam().type, [&]<class T>() {
     using L = std::numeric_limits<T>;
     std::vector<double> values = {0.0,    L::denorm_min(), L::min(), 1e-30, 1e-10, 1e-4, 0.5,     1.0,

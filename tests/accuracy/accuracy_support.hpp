@@ -1,26 +1,17 @@
-// Shared by the accuracy tests: ulp distances and the per-target tallies they print.
+// Shared by the accuracy tests: the per-target tallies they print and the bounds they enforce
+// (ulp errors and bounds come from tests/ulp.hpp).
 #pragma once
 
 #include <cmath>
 
 #include "gimbal/exec.hpp"
+#include "ulp.hpp"
 #include <cstdio>
 #include <limits>
 #include <mutex>
 #include <string>
 
 namespace gimbal::accuracy {
-
-// |got - ref| in units in the last place of T at ref (ref in a wider type). Below the normal range
-// the ulp is T's smallest denormal.
-template <class T, class R>
-double ulp_error(T got, R ref) {
-  int e;
-  std::frexp(static_cast<double>(std::fabs(ref)), &e);  // |ref| = m 2^e, m in [1/2, 1)
-  if (e < std::numeric_limits<T>::min_exponent) e = std::numeric_limits<T>::min_exponent;
-  const R ulp = std::ldexp(R(1), e - std::numeric_limits<T>::digits);
-  return static_cast<double>(std::fabs(static_cast<R>(got) - ref) / ulp);
-}
 
 // Largest error seen, where, and how many results were above 0.5 and 1 ulp.
 struct tally {
@@ -48,11 +39,9 @@ inline void print_row(const std::string& target, const char* fn, const tally& t)
 
 namespace gimbal::accuracy {
 
-// The bounds documented in include/gimbal/trig.hpp, per target: SSE2 has no fused multiply-add
-// (its reduction and polynomial round more often), the others do. `override_ulp` >= 0 replaces them.
+// The bounds documented in include/gimbal/trig.hpp (tests/ulp.hpp); `override_ulp` >= 0 replaces them.
 inline double documented_bound(gimbal::simd_target t, double override_ulp) {
-  if (override_ulp >= 0) return override_ulp;
-  return t == gimbal::simd_target::sse2 ? 2.5 : 1.6;
+  return override_ulp >= 0 ? override_ulp : gimbal::ulp::sincos_bound(t);
 }
 
 }  // namespace gimbal::accuracy

@@ -183,8 +183,8 @@ int main(int argc, char** argv) {
             bad_nan += !std::isnan(s[i]) || !std::isnan(c[i]);
             continue;
           }
-          ls[t].add(gimbal::accuracy::ulp_error<float, double>(s[i], rs[i]), x[i]);
-          lc[t].add(gimbal::accuracy::ulp_error<float, double>(c[i], rc[i]), x[i]);
+          ls[t].add(gimbal::ulp::error<float, double>(s[i], rs[i]), x[i]);
+          lc[t].add(gimbal::ulp::error<float, double>(c[i], rc[i]), x[i]);
         }
       }
       const std::lock_guard<std::mutex> lock(merge_mutex);

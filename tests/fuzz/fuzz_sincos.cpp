@@ -1,6 +1,6 @@
 // Differential fuzzing of gimbal::sincos: arbitrary bytes become a type, a size, alignment offsets,
 // a thread count and arguments (NaN, Inf, denormals, huge included). Every target this CPU runs is
-// held to the ulp bound of include/gimbal/trig.hpp against a wider reference (double for float,
+// held to its ulp bound in include/gimbal/trig.hpp (tests/ulp.hpp) against a wider reference (double for float,
 // long double for double), NaN for non-finite arguments, and the same bits for any thread count,
 // alignment, position in the batch and neighbours.
 #include <cmath>
@@ -15,9 +15,6 @@ namespace {
 
 using namespace gimbal;
 using gimbal::fuzz::byte_reader;
-
-// include/gimbal/trig.hpp: "float within 2 ulp, double within 2 ulp".
-constexpr double documented_ulp = 2.0;
 
 template <class T>
 using wider = std::conditional_t<sizeof(T) == 4, double, long double>;
@@ -49,11 +46,12 @@ void check(const std::vector<T>& x, const result<T>& r, simd_target t) {
     }
     using W = wider<T>;
     const W wx = static_cast<W>(x[i]);
-    const double es = gimbal::fuzz::ulp_error<T, W>(r.sin[i], std::sin(wx));
-    const double ec = gimbal::fuzz::ulp_error<T, W>(r.cos[i], std::cos(wx));
-    if (!(es <= documented_ulp) || !(ec <= documented_ulp)) {
-      std::fprintf(stderr, "target %s x=%a sin=%a (%.2f ulp) cos=%a (%.2f ulp)\n", target_name(t).data(),
-                   static_cast<double>(x[i]), static_cast<double>(r.sin[i]), es, static_cast<double>(r.cos[i]), ec);
+    const double es = gimbal::ulp::error<T, W>(r.sin[i], std::sin(wx));
+    const double ec = gimbal::ulp::error<T, W>(r.cos[i], std::cos(wx));
+    const double bound = gimbal::ulp::sincos_bound(t);  // include/gimbal/trig.hpp, per target
+    if (!(es <= bound) || !(ec <= bound)) {
+      std::fprintf(stderr, "target %s x=%a sin=%a (%.2f ulp) cos=%a (%.2f ulp), bound %.1f ulp\n", target_name(t).data(),
+                   static_cast<double>(x[i]), static_cast<double>(r.sin[i]), es, static_cast<double>(r.cos[i]), ec, bound);
       gimbal::fuzz::fail("sincos outside its documented ulp bound");
     }
   }

@@ -13,6 +13,7 @@
 #include <limits>
 #include <vector>
 
+#include "../ulp.hpp"
 #include "gimbal/exec.hpp"
 
 namespace gimbal::fuzz {
@@ -175,18 +176,6 @@ inline std::vector<simd_target> targets_to_run() {
 template <class T>
 bool same_bits(T x, T y) {
   return std::memcmp(&x, &y, sizeof(T)) == 0;
-}
-
-// Distance in units in the last place of the reference `ref` (a wider type), as T sees it.
-template <class T, class R>
-double ulp_error(T got, R ref) {
-  const R aref = std::fabs(ref);
-  int e;
-  std::frexp(static_cast<double>(aref), &e);  // aref = m * 2^e, m in [0.5, 1)
-  const int min_e = std::numeric_limits<T>::min_exponent;
-  if (e < min_e) e = min_e;
-  const R ulp = std::ldexp(R(1), e - std::numeric_limits<T>::digits);
-  return static_cast<double>(std::fabs(static_cast<R>(got) - ref) / ulp);
 }
 
 }  // namespace gimbal::fuzz

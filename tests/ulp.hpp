@@ -1,0 +1,29 @@
+// Shared by the unit, accuracy and fuzz tests: the ulp error of a result against a wider reference,
+// and the sincos bounds that include/gimbal/trig.hpp documents. One place, so that a bound changed
+// there is changed for every test that enforces it.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "gimbal/exec.hpp"
+
+namespace gimbal::ulp {
+
+// |got - ref| in units in the last place of T at ref (ref in a wider type: double for float, long
+// double or MPFR-rounded for double). Below the normal range the ulp is T's smallest denormal.
+template <class T, class R>
+double error(T got, R ref) {
+  int e;
+  std::frexp(static_cast<double>(std::fabs(ref)), &e);  // |ref| = m 2^e, m in [1/2, 1)
+  if (e < std::numeric_limits<T>::min_exponent) e = std::numeric_limits<T>::min_exponent;
+  const R unit = std::ldexp(R(1), e - std::numeric_limits<T>::digits);
+  return static_cast<double>(std::fabs(static_cast<R>(got) - ref) / unit);
+}
+
+// The sincos bound documented in include/gimbal/trig.hpp, per target, in real-valued ulps against
+// the exact value: SSE2 has no fused multiply-add (its reduction and polynomial round more often),
+// avx2 and avx512 do; scalar is libm (glibc: under 1 ulp), held to the FMA targets' bound.
+inline double sincos_bound(simd_target t) { return t == simd_target::sse2 ? 2.5 : 1.6; }
+
+}  // namespace gimbal::ulp
