@@ -84,8 +84,10 @@ template <class T, class A, class Seq>
 [[gnu::noinline]] void compose_matrix_slow(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&m)[9]) noexcept {
   using B = batch<T, A>;
   // The same reduction as compose_matrix's fast path, so a lane's bits do not depend on whether a
-  // neighbour sent the batch here.
-  constexpr bool coarse = std::is_same_v<T, float>;
+  // neighbour sent the batch here. Coarse (AbsoluteOnly): the entries are held to absolute bounds
+  // (1e-6 in float, 1e-14 in double), which the cheaper reduction and, in float, the shorter
+  // cosine keep: the worst double entry error is 4.72e-16 either way.
+  constexpr bool coarse = true;
   B sa, ca, sb, cb, sc, cc;
   sincos<T, A, coarse>(a, sa, ca);
   sincos<T, A, coarse>(b, sb, cb);
@@ -104,7 +106,7 @@ GIMBAL_KERNEL_INLINE void compose_matrix_fast(batch<T, A> a, batch<T, A> b, batc
   B ra, rb, rc, sa, ca, sb, cb, sc, cc;
   batch<int_for<T>, A> qa, qb, qc;
   // Odd permutations negate the sines; the reduction folds that into the quadrant for free.
-  constexpr bool coarse = std::is_same_v<T, float>;  // see compose_matrix_slow
+  constexpr bool coarse = true;  // see compose_matrix_slow
   reduce_shifted<T, A, Seq::odd, coarse>(a, ta, ra, qa);
   reduce_shifted<T, A, Seq::odd, coarse>(b, tb, rb, qb);
   reduce_shifted<T, A, Seq::odd, coarse>(c, tc, rc, qc);

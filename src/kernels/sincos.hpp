@@ -5,8 +5,9 @@
 // would change with batch width and chunking. Here every lane's result depends only on its own value:
 //  1. k = nearest integer to x * 2/pi (the magic-number trick: the low mantissa bits of
 //     x*2/pi + 1.5*2^p hold k, so the quadrant comes out with integer operations);
-//  2. r = x - k*pi/2 with a 4-part Cody-Waite split of pi/2 (the first three parts have trailing
-//     zero bits, so k*part is exact without FMA), valid while |x| <= fast_limit;
+//  2. r = x - k*pi/2 with a Cody-Waite split of pi/2, valid while |x| <= fast_limit: 3 parts with
+//     FMA; 4 without, the first three with trailing zero bits so that k*part is exact, and the
+//     subtractions' rounding errors carried in a tail, so that r is rounded once either way;
 //  3. lanes with |x| > fast_limit (rare) are reduced exactly, one by one, by reduce_half_pi
 //     (Payne-Hanek), and rejoin the batch: they cost their own reduction and nothing else;
 //  4. minimax polynomials on |r| <= pi/4 (Cephes' for float, fdlibm's kernel_sin/kernel_cos for
@@ -14,7 +15,8 @@
 // NaN and +-Inf give NaN for both. No floating-point exception is relied on, and none but inexact
 // (and underflow, for tiny results) is raised: large lanes, Inf included, never reach the fast
 // path's arithmetic (they are zeroed there and replaced by their exact reduction).
-// Accuracy is measured by tests/test_sincos.cpp (exhaustive over all floats) and test_sincos_mpfr.
+// Accuracy is measured by tests/accuracy/sincos_float_exhaustive.cpp (every float) and
+// sincos_double_mpfr.cpp; include/gimbal/trig.hpp states the figures.
 #pragma once
 
 #include "../trig_reduce.hpp"
@@ -126,14 +128,27 @@ GIMBAL_KERNEL_INLINE batch<T, A> shift_fast(batch<T, A> x) noexcept {
   return fmadd(x, B(sincos_constants<T>::two_over_pi), B(shift_magic<T, NegateSin>));
 }
 
+// d = x - y rounded and its rounding error e = (x - y) - d, exactly (Dekker's Fast2Sum on x and -y),
+// provided |x| >= |y| or x is a multiple of ulp(y). The second case, which the reduction below
+// relies on where the subtraction cancels: with |x| < |y|, x - y is a multiple of ulp(y), so is
+// d's rounding error (d is exact or on a coarser grid) and it is at most ulp(y); so d - x is a
+// multiple of ulp(y) of magnitude at most |y| + ulp(y), representable, and so is e.
+template <class T, class A>
+GIMBAL_KERNEL_INLINE void fast_two_diff(batch<T, A> x, batch<T, A> y, batch<T, A>& d, batch<T, A>& e) noexcept {
+  d = x - y;
+  e = (x - d) - y;
+}
+
 // Step 2: r = x - k*pi/2 and the quadrant (in the low bits of an integer batch), valid where
 // in_fast_range, from x and shift_fast<NegateSin>(x).
 // With a real FMA, x - k*g0 is exact for g0 = pi/2 rounded to T, and 3 parts suffice; without,
-// the 4-part split has trailing zeros so that each k*part is exact.
-// AbsoluteOnly: callers that need an absolute error bound only (the float matrix kernel: 1e-6)
-// drop the third part on FMA targets; r then errs by at most |k| * 2^-49 (< 1e-11 for
-// |x| <= fast_limit), which is far below float's resolution of the results but not a small
-// relative error when r itself is tiny.
+// the 4-part split has trailing zeros so that each k*part is exact, and the rounding errors of the
+// subtractions go into a tail (fast_two_diff), so r is rounded once.
+// AbsoluteOnly: callers that need an absolute error bound only (the matrix kernels: 1e-6 in float,
+// 1e-14 in double) drop the third part on FMA targets and the tail on SSE2. On FMA targets r then
+// errs by at most |k| * 2^-49 in float and |k| * 2^-109 in double (< 1e-11 and < 1.1e-27 for |x| <=
+// fast_limit): far below the results' resolution, but not a small relative error when r itself is
+// tiny. On SSE2 r is within about an ulp of r.
 template <class T, class A, bool NegateSin = false, bool AbsoluteOnly = false>
 GIMBAL_KERNEL_INLINE void reduce_shifted(batch<T, A> x, batch<T, A> shifted, batch<T, A>& r,
                                          batch<int_for<T>, A>& quadrant) noexcept {
@@ -144,11 +159,23 @@ GIMBAL_KERNEL_INLINE void reduce_shifted(batch<T, A> x, batch<T, A> shifted, bat
     r = fnmadd(k, B(K::half_pi_fma[0]), x);
     r = fnmadd(k, B(K::half_pi_fma[1]), r);
     if constexpr (!AbsoluteOnly) r = fnmadd(k, B(K::half_pi_fma[2]), r);
-  } else {
+  } else if constexpr (AbsoluteOnly) {
     r = fnmadd(k, B(K::half_pi[0]), x);
     r = fnmadd(k, B(K::half_pi[1]), r);
     r = fnmadd(k, B(K::half_pi[2]), r);
     r = fnmadd(k, B(K::half_pi[3]), r);
+  } else {
+    // Subtracting k*part1 and k*part2 each rounds; left alone, the two roundings give r an error of
+    // up to an ulp of r, and sse2 reached 2.46 ulp where sin or cos falls a binade below r. Their
+    // errors, taken exactly by fast_two_diff, join k*part3 in a tail added once: r is rounded
+    // once, as on the FMA targets. fast_two_diff is exact here: r0 lies on the grid of ulp(x) or
+    // of part0's lowest bit, r1 on that grid or part1's lowest bit, and |k*part1| < |x| / 2^10,
+    // |k*part2| < |x| / 2^23, so each grid is at least as coarse as the ulp of what is subtracted.
+    const B r0 = fnmadd(k, B(K::half_pi[0]), x);  // exact: k*part0 is, and x is close to it
+    B r1, e1, r2, e2;
+    fast_two_diff<T, A>(r0, k * B(K::half_pi[1]), r1, e1);  // k*part1, k*part2: exact products
+    fast_two_diff<T, A>(r1, k * B(K::half_pi[2]), r2, e2);
+    r = r2 + fnmadd(k, B(K::half_pi[3]), e1 + e2);
   }
   quadrant = xsimd::bitwise_cast<batch<int_for<T>, A>>(shifted);
 }
