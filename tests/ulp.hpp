@@ -21,9 +21,9 @@ double error(T got, R ref) {
   return static_cast<double>(std::fabs(static_cast<R>(got) - ref) / unit);
 }
 
-// The sincos bound documented in include/gimbal/trig.hpp, per target, in real-valued ulps against
-// the exact value: SSE2 has no fused multiply-add (its reduction and polynomial round more often),
-// avx2 and avx512 do; scalar is libm (glibc: under 1 ulp), held to the FMA targets' bound.
-inline double sincos_bound(simd_target t) { return t == simd_target::sse2 ? 2.5 : 1.6; }
+// The sincos bound documented in include/gimbal/trig.hpp, in real-valued ulps against the exact
+// value: the same on every target (SSE2, without FMA, carries its reduction's rounding errors in a
+// tail to get there); scalar is libm (glibc: under 1 ulp). Per target, should they part again.
+inline double sincos_bound(simd_target) { return 1.6; }
 
 }  // namespace gimbal::ulp

@@ -1,12 +1,13 @@
 // gimbal::sincos<double> on 10^7 arguments against MPFR (correctly rounded, 160 bits), on every
 // SIMD target this CPU runs; prints the largest sin and cos errors in ulps per target and per kind
-// of argument, and fails above the bound documented in include/gimbal/trig.hpp (2.5 ulp on sse2, 1.6 on the FMA targets).
+// of argument, and fails above the bound documented in include/gimbal/trig.hpp (1.6 ulp on every target).
 //
 // The arguments: ordinary angles; every exponent of the finite doubles (log-uniform, up to
 // 1.8e308); the Cody-Waite range and its limit (2^20); doubles next to multiples of pi/2; and the
 // hardest cases for argument reduction: for every exponent E, the continued-fraction convergents
 // m/k of 2^(E+1)/pi give doubles m * 2^E closest to a multiple k * pi/2 (Muller, "Elementary
-// Functions", ch. 11; 6381956970095103 * 2^797 is the closest of all), each with its neighbours.
+// Functions", ch. 11; 6381956970095103 * 2^797 is the closest of all), each with its neighbours;
+// and angles whose sine or cosine falls just under 1/2, a binade below the reduced argument.
 //
 //   sincos_double_mpfr [--count N] [--bound ULP]
 #include <mpfr.h>
@@ -20,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -31,8 +33,8 @@ namespace {
 
 using gimbal::accuracy::tally;
 
-enum kind { ordinary, all_exponents, cody_waite_range, near_half_pi, hardest, kinds };
-const char* kind_names[kinds] = {"|x|<10", "any-exp", "|x|<2^21", "~k*pi/2", "hardest"};
+enum kind { ordinary, all_exponents, cody_waite_range, near_half_pi, binade_edge, hardest, kinds };
+const char* kind_names[kinds] = {"|x|<10", "any-exp", "|x|<2^21", "~k*pi/2", "sin~0.5", "hardest"};
 
 struct argument {
   double x;
@@ -94,6 +96,13 @@ std::vector<argument> make_arguments(std::size_t count) {
     } else if (which < 7) {
       const double x = (rng() & 7) ? std::ldexp(unit(rng), 21) : 1048576.0 + 64.0 * (unit(rng) - 0.5);
       out.push_back({sign * x, cody_waite_range});
+    } else if (which == 9) {
+      // k*pi/2 + r with r a little under pi/6, in the fast range: sin(r) or cos(r) just under 1/2,
+      // where the result's ulp is half of r's, so an error in r counts twice (the worst case of
+      // the reduction; SSE2 reached 2.46 ulp here before its tail was added).
+      const double k = std::floor(unit(rng) * 667000.0);
+      const double r = std::numbers::pi / 6 - 0.03 * unit(rng);
+      out.push_back({sign * (k * (std::numbers::pi / 2) + r), binade_edge});
     } else {  // the double nearest k * pi/2, and neighbours, k up to 2^1023/(pi/2)
       const int e = static_cast<int>(rng() % 1020);
       mpfr_set_d(v, std::floor(std::ldexp(unit(rng), 52)), MPFR_RNDN);
@@ -179,6 +188,6 @@ int main(int argc, char** argv) {
     const double limit = gimbal::accuracy::documented_bound(targets[t], bound);
     ok = ok && all_s.max_ulp <= limit && all_c.max_ulp <= limit;
   }
-  std::printf("%s: documented bounds (sse2 2.5 ulp, FMA targets 1.6 ulp)\n", ok ? "PASS" : "FAIL");
+  std::printf("%s: documented bound (1.6 ulp on every target)\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }

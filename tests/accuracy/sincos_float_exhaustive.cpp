@@ -1,6 +1,6 @@
 // gimbal::sincos<float> on every one of the 2^32 float bit patterns, on every SIMD target this CPU
 // runs, against a double reference; prints the largest sin and cos errors in ulps per target and
-// fails if any exceeds the bound documented in include/gimbal/trig.hpp (2.5 ulp on sse2, 1.6 on the FMA targets), or if a NaN or
+// fails if any exceeds the bound documented in include/gimbal/trig.hpp (1.6 ulp on every target), or if a NaN or
 // infinite argument does not give NaN.
 //
 // The reference: for |x| < 2^26, glibc's double sin/cos of x (a double's 29 extra bits make its
@@ -205,6 +205,6 @@ int main(int argc, char** argv) {
     ok = ok && sin_tally[t].max_ulp <= limit && cos_tally[t].max_ulp <= limit;
   }
   std::printf("non-finite inputs without NaN results: %llu\n", nan_failures);
-  std::printf("%s: documented bounds (sse2 2.5 ulp, FMA targets 1.6 ulp)\n", ok ? "PASS" : "FAIL");
+  std::printf("%s: documented bound (1.6 ulp on every target)\n", ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }

@@ -80,7 +80,7 @@ void one_call(std::mt19937_64& rng, const std::vector<simd_target>& targets) {
       sincos<T>(sa, s, co, options);
       for (std::size_t i = 0; i < n; ++i) {
         const double x = sa[i];
-        // 2 ulp (include/gimbal/trig.hpp) plus the reference's own rounding: checked as absolute
+        // 1.6 ulp (include/gimbal/trig.hpp) plus the reference's own rounding: checked as absolute
         // error against 3 ulp of 1, enough to catch a misplaced or wrong element.
         const double tol = 3 * std::numeric_limits<T>::epsilon();
         if (std::isfinite(x) ? !(std::fabs(s[i] - std::sin(x)) <= tol && std::fabs(co[i] - std::cos(x)) <= tol)
