@@ -1,5 +1,5 @@
-// Shared test helpers: the targets this CPU runs, parameterised fixtures, tolerances, ulp distance,
-// angle generators and offset (unaligned) views into aligned buffers.
+// Shared test helpers: the targets this CPU runs, parameterised fixtures, tolerances, angle
+// generators and offset (unaligned) views into aligned buffers.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -114,23 +114,6 @@ template <class T>
 bits_of bits(T x) noexcept {
   if constexpr (sizeof(T) == 4) return std::bit_cast<std::uint32_t>(x);
   else return std::bit_cast<std::uint64_t>(x);
-}
-
-// Distance in units in the last place between two values of T: the number of representable values
-// between them (0 when equal, -0 and +0 count as equal). Two NaNs are 0 apart; NaN and a number are
-// as far apart as possible.
-template <class T>
-std::uint64_t ulp_distance(T x, T y) noexcept {
-  using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-  if (std::isnan(x) || std::isnan(y)) return std::isnan(x) && std::isnan(y) ? 0 : std::numeric_limits<std::uint64_t>::max();
-  // Map to a line where consecutive values are consecutive integers: negatives below zero.
-  auto ordered = [](T v) {
-    const U u = std::bit_cast<U>(v);
-    const U magnitude = u & (~U{0} >> 1);
-    return (u >> (sizeof(U) * 8 - 1)) ? -static_cast<std::int64_t>(magnitude) : static_cast<std::int64_t>(magnitude);
-  };
-  const std::int64_t a = ordered(x), b = ordered(y);
-  return a > b ? static_cast<std::uint64_t>(a - b) : static_cast<std::uint64_t>(b - a);
 }
 
 // ---- angle generators (fixed seeds: every run sees the same inputs) ----

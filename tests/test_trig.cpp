@@ -1,4 +1,4 @@
-// gimbal::sincos on every target, float and double, against std::sin/std::cos in double:
+// gimbal::sincos on every target, float and double, against std::sin/std::cos in a wider type:
 // ulp error on random, hard (near multiples of pi/2), special and huge arguments; NaN and Inf;
 // tails; lane independence; thread counts; argument checks. The bound is trig.hpp's, per target
 // (tests/ulp.hpp), in real-valued ulps against a wider reference: std::sin / std::cos in double for
