@@ -10,6 +10,7 @@
 #include <limits>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace gimbal::accuracy {
 
@@ -39,9 +40,35 @@ inline void print_row(const std::string& target, const char* fn, const tally& t)
 
 namespace gimbal::accuracy {
 
-// The bounds documented in include/gimbal/trig.hpp (tests/ulp.hpp); `override_ulp` >= 0 replaces them.
+// The SIMD targets this CPU runs (scalar is libm, not measured here).
+inline std::vector<gimbal::simd_target> simd_targets() {
+  std::vector<gimbal::simd_target> out;
+  for (auto t : gimbal::compiled_targets())
+    if (t != gimbal::simd_target::scalar && gimbal::target_supported(t)) out.push_back(t);
+  return out;
+}
+
+// The bound documented in include/gimbal/trig.hpp (tests/ulp.hpp); `override_ulp` >= 0 replaces it.
 inline double documented_bound(gimbal::simd_target t, double override_ulp) {
   return override_ulp >= 0 ? override_ulp : gimbal::ulp::sincos_bound(t);
+}
+
+// Prints a target's sin and cos rows (`label` defaults to the target's name); true if both maxima
+// are within the bound.
+inline bool report_target(gimbal::simd_target t, const tally& sin_t, const tally& cos_t, double override_ulp,
+                          const std::string& label = {}) {
+  const std::string name = label.empty() ? std::string(gimbal::target_name(t)) : label;
+  print_row(name, "sin", sin_t);
+  print_row(name, "cos", cos_t);
+  const double limit = documented_bound(t, override_ulp);
+  return sin_t.max_ulp <= limit && cos_t.max_ulp <= limit;
+}
+
+// The last line: PASS or FAIL, and the bound applied.
+inline void print_verdict(bool ok, double override_ulp) {
+  if (override_ulp >= 0) std::printf("%s: bound %.2f ulp (--bound)\n", ok ? "PASS" : "FAIL", override_ulp);
+  else std::printf("%s: documented bound (%.1f ulp on every target)\n", ok ? "PASS" : "FAIL",
+                   gimbal::ulp::sincos_bound(gimbal::simd_target::automatic));
 }
 
 }  // namespace gimbal::accuracy

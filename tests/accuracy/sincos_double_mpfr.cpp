@@ -145,9 +145,7 @@ int main(int argc, char** argv) {
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i) x[i] = args[i].x;
 
-  std::vector<gimbal::simd_target> targets;
-  for (auto t : gimbal::compiled_targets())
-    if (t != gimbal::simd_target::scalar && gimbal::target_supported(t)) targets.push_back(t);
+  const std::vector<gimbal::simd_target> targets = gimbal::accuracy::simd_targets();
   std::vector<std::vector<double>> s(targets.size(), std::vector<double>(n)), c(targets.size(), std::vector<double>(n));
   for (std::size_t t = 0; t < targets.size(); ++t)
     gimbal::sincos<double>(x, s[t], c[t], gimbal::exec{.target = targets[t]});
@@ -183,11 +181,9 @@ int main(int argc, char** argv) {
       gimbal::accuracy::print_row(name, "cos", cos_tally[t * kinds + k]);
       all_s.merge(sin_tally[t * kinds + k]), all_c.merge(cos_tally[t * kinds + k]);
     }
-    std::printf("%-8s all: sin max %.4f ulp, cos max %.4f ulp\n", gimbal::target_name(targets[t]).data(), all_s.max_ulp,
-                all_c.max_ulp);
-    const double limit = gimbal::accuracy::documented_bound(targets[t], bound);
-    ok = ok && all_s.max_ulp <= limit && all_c.max_ulp <= limit;
+    ok = gimbal::accuracy::report_target(targets[t], all_s, all_c, bound,
+                                         std::string(gimbal::target_name(targets[t])) + " all") && ok;
   }
-  std::printf("%s: documented bound (1.6 ulp on every target)\n", ok ? "PASS" : "FAIL");
+  gimbal::accuracy::print_verdict(ok, bound);
   return ok ? 0 : 1;
 }

@@ -32,9 +32,7 @@ int main(int argc, char** argv) {
     else if (std::string(argv[i]) == "--seed") seed = std::strtoull(argv[i + 1], nullptr, 10);
   }
   const auto start = std::chrono::steady_clock::now();
-  std::vector<gimbal::simd_target> targets;
-  for (auto t : gimbal::compiled_targets())
-    if (t != gimbal::simd_target::scalar && gimbal::target_supported(t)) targets.push_back(t);
+  const std::vector<gimbal::simd_target> targets = gimbal::accuracy::simd_targets();
 
   // Blocks of arguments, each from its own generator (the same arguments for any thread count):
   // a third each uniform in |x| <= 2^20, |x| <= 10^4 and |x| <= 3.
@@ -73,13 +71,8 @@ int main(int argc, char** argv) {
   std::printf("gimbal::sincos<double> against sinl/cosl, %zu random arguments with |x| <= 2^20, seed %llu, %.1f s\n",
               count, static_cast<unsigned long long>(seed), seconds);
   bool ok = true;
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    const std::string name(gimbal::target_name(targets[t]));
-    gimbal::accuracy::print_row(name, "sin", sin_tally[t]);
-    gimbal::accuracy::print_row(name, "cos", cos_tally[t]);
-    const double limit = gimbal::accuracy::documented_bound(targets[t], bound);
-    ok = ok && sin_tally[t].max_ulp <= limit && cos_tally[t].max_ulp <= limit;
-  }
-  std::printf("%s: documented bound (1.6 ulp on every target)\n", ok ? "PASS" : "FAIL");
+  for (std::size_t t = 0; t < targets.size(); ++t)
+    ok = gimbal::accuracy::report_target(targets[t], sin_tally[t], cos_tally[t], bound) && ok;
+  gimbal::accuracy::print_verdict(ok, bound);
   return ok ? 0 : 1;
 }

@@ -154,9 +154,7 @@ int main(int argc, char** argv) {
   compute_two_over_pi();
   validate_reference();
 
-  std::vector<gimbal::simd_target> targets;
-  for (auto t : gimbal::compiled_targets())
-    if (t != gimbal::simd_target::scalar && gimbal::target_supported(t)) targets.push_back(t);
+  const std::vector<gimbal::simd_target> targets = gimbal::accuracy::simd_targets();
 
   const auto start = std::chrono::steady_clock::now();
   constexpr std::uint64_t block = std::uint64_t{1} << 20;  // patterns per task
@@ -197,14 +195,9 @@ int main(int argc, char** argv) {
   std::printf("gimbal::sincos<float>, %s float inputs (step %llu), %.1f s\n", step == 1 ? "all 2^32" : "every S-th",
               static_cast<unsigned long long>(step), seconds);
   bool ok = nan_failures == 0;
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    const std::string name(gimbal::target_name(targets[t]));
-    gimbal::accuracy::print_row(name, "sin", sin_tally[t]);
-    gimbal::accuracy::print_row(name, "cos", cos_tally[t]);
-    const double limit = gimbal::accuracy::documented_bound(targets[t], bound);
-    ok = ok && sin_tally[t].max_ulp <= limit && cos_tally[t].max_ulp <= limit;
-  }
+  for (std::size_t t = 0; t < targets.size(); ++t)
+    ok = gimbal::accuracy::report_target(targets[t], sin_tally[t], cos_tally[t], bound) && ok;
   std::printf("non-finite inputs without NaN results: %llu\n", nan_failures);
-  std::printf("%s: documented bound (1.6 ulp on every target)\n", ok ? "PASS" : "FAIL");
+  gimbal::accuracy::print_verdict(ok, bound);
   return ok ? 0 : 1;
 }
