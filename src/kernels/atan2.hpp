@@ -131,19 +131,39 @@ GIMBAL_KERNEL_INLINE batch<T, A> where_negative(batch<T, A> x, batch<T, A> if_se
 // atan2(y, x) per lane, as C99 Annex F / std::atan2 for every input (see the top of this file).
 // Call it qualified, kernels::atan2<T, A>(y, x): unqualified, argument-dependent lookup also finds
 // xsimd::atan2 and the call is ambiguous.
-template <class T, class A>
+// Finite: the caller guarantees finite y and x (the decompositions, whose inputs are checked
+// first). The same bits as the general path for those, with less work: no NaN lanes to find,
+// and step 2's guard is t = n / max(d, smallest subnormal), which is 0 / tiny = 0 where both are
+// zero and n / d everywhere else; n == d != 0 is then t == 1 exactly (below 1, n <= d - ulp(d)
+// puts n / d at most 1 - 2^-24 resp. 2^-53, a number of T, so correct rounding keeps it below).
+template <class T, class A, bool Finite = false>
 GIMBAL_KERNEL_INLINE batch<T, A> atan2(batch<T, A> y, batch<T, A> x) noexcept {
   using B = batch<T, A>;
   using K = atan2_constants<T>;
   const B sign_bit(T(-0.0));
+  const B zero(T(0)), one(T(1));
+  if constexpr (Finite) {
+    const B ax = xsimd::abs(x), ay = xsimd::abs(y);
+    const auto swap = ay > ax;
+    const B d = xsimd::max(ax, ay);
+    const B t = xsimd::min(ax, ay) / xsimd::max(d, B(std::numeric_limits<T>::denorm_min()));
+    const B z = t * t;
+    const B q = horner<T, A>(z, K::poly) * z;
+    const B k = xsimd::select(swap, one, detail_atan2::where_negative<T, A>(x, B(T(2)), zero));
+    const B st = t ^ ((x & sign_bit) ^ xsimd::select(swap, sign_bit, zero));
+    const B hi = k * B(K::half_pi_hi), lo = k * B(K::half_pi_lo);
+    const B sum = hi + st;
+    const B err = (hi - sum) + st;
+    B r = sum + fmadd(st, q, err + lo);
+    r = xsimd::select(t == one, detail_atan2::where_negative<T, A>(x, B(K::three_quarter_pi), B(K::quarter_pi)), r);
+    return r | (y & sign_bit);
+  }
   const auto nan = detail_atan2::nan_lanes<T, A>(x) || detail_atan2::nan_lanes<T, A>(y);
-  const B zero(T(0));
   const B ax = xsimd::select(nan, zero, xsimd::abs(x));  // no NaN beyond this point
   const B ay = xsimd::select(nan, zero, xsimd::abs(y));
   const auto swap = ay > ax;
   const B n = xsimd::select(swap, ax, ay), d = xsimd::select(swap, ay, ax);
   const auto equal = n == d;
-  const B one(T(1));
   const B t = xsimd::select(equal, zero, n) / xsimd::select(equal, one, d);
 
   const B z = t * t;

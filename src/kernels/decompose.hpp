@@ -40,27 +40,46 @@ struct angle_constants<double> {
   static constexpr double half_pi_hi = 1.57079632679489655800, half_pi_lo = 6.12323399573676588613e-17;
 };
 
-// x in [-2 pi, 2 pi] to [-pi, pi] (T's pi): one subtraction of 2 pi in two parts where needed.
+// x in [-2 pi, 2 pi] to [-pi, pi] (T's pi): one subtraction of 2 pi in two parts, with x's sign,
+// where |x| > pi.
 template <class T, class A>
 GIMBAL_KERNEL_INLINE batch<T, A> wrap_pi(batch<T, A> x) noexcept {
   using B = batch<T, A>;
   using K = angle_constants<T>;
-  const B zero(T(0));
-  const auto above = x > B(K::pi_hi), below = x < B(-K::pi_hi);
-  const B hi = xsimd::select(above, B(2 * K::pi_hi), xsimd::select(below, B(-2 * K::pi_hi), zero));
-  const B lo = xsimd::select(above, B(2 * K::pi_lo), xsimd::select(below, B(-2 * K::pi_lo), zero));
-  return (x - hi) - lo;
+  const B sign = x & B(T(-0.0));
+  return xsimd::select(xsimd::abs(x) > B(K::pi_hi), (x - (B(2 * K::pi_hi) ^ sign)) - (B(2 * K::pi_lo) ^ sign), x);
 }
+
+// decompose_params as the batch loop uses them, resolved once per chunk: read inside the loop they
+// would be reloaded after every store of a lock byte (a char may alias them).
+template <class T, class A>
+struct angle_params {
+  batch<T, A> tan2_half_threshold;  // tan(threshold / 2)^2, rounded to T
+  batch<T, A> tolerance;            // rotation_tolerance, rounded to T
+  batch<T, A> norm2_low, norm2_high;  // (1 -+ tolerance)^2, rounded to T: unit_norm's window
+  int policy;
+  explicit angle_params(const decompose_params& p) noexcept
+      : tan2_half_threshold(static_cast<T>(p.tan_half_threshold * p.tan_half_threshold)),
+        tolerance(static_cast<T>(p.tolerance)),
+        norm2_low(static_cast<T>((1 - p.tolerance) * (1 - p.tolerance))),
+        norm2_high(static_cast<T>((1 + p.tolerance) * (1 + p.tolerance))),
+        policy(p.policy) {}
+};
 
 // Angles (out[0..2]) and lock code (1 in lock, else 0) of the quaternion (x, y, z, w) for
 // intrinsic sequence Seq. The quaternion must be finite and canonical, of any length: every angle
-// comes from atan2 of two of its (combined) components and the lock test compares two lengths,
-// so its scale cancels.
+// comes from atan2 of two of its (combined) components and the lock test compares two squared
+// lengths, so its scale cancels.
+// The middle angle from one atan2 of the pairs' squared lengths S = |sum|^2, D = |diff|^2 (with
+// theta = atan2(sqrt S, sqrt D): proper Euler b = 2 atan2(sqrt D, sqrt S), Tait-Bryan
+// b = +-(2 theta - pi/2), and the double angle's sine and cosine are 2 sqrt(S D) and S - D over
+// S + D): proper Euler b = atan2(2 sqrt(S D), S - D), Tait-Bryan b = +-atan2(S - D, 2 sqrt(S D)),
+// where S - D = 4 (w r_e + p s) exactly, computed so without the cancellation of S - D. One
+// square root, and 2 sqrt(S D) is exactly 0 at lock.
 template <class T, class A, class Seq>
 GIMBAL_KERNEL_INLINE batch<T, A> angles_from_canonical(batch<T, A> x, batch<T, A> y, batch<T, A> z, batch<T, A> w,
-                                                       const decompose_params& params, batch<T, A> (&out)[3]) noexcept {
+                                                       const angle_params<T, A>& params, batch<T, A> (&out)[3]) noexcept {
   using B = batch<T, A>;
-  using K = angle_constants<T>;
   const B zero(T(0)), one(T(1)), two(T(2));
   const B v[3] = {x, y, z};
   const B p = v[Seq::axis_of[0]], r = v[Seq::axis_of[1]], s = v[Seq::axis_of[2]];
@@ -72,23 +91,23 @@ GIMBAL_KERNEL_INLINE batch<T, A> angles_from_canonical(batch<T, A> x, batch<T, A
   } else {
     sum_x = w + r_e, sum_y = p + s, diff_x = w - r_e, diff_y = p - s;
   }
-  const B half_sum = kernels::atan2<T, A>(sum_y, sum_x), half_diff = kernels::atan2<T, A>(diff_y, diff_x);
-  // The pairs' lengths: |components| <= 4 keeps the squares finite.
-  const B sum_len = xsimd::sqrt(fmadd(sum_x, sum_x, sum_y * sum_y));
-  const B diff_len = xsimd::sqrt(fmadd(diff_x, diff_x, diff_y * diff_y));
+  const B half_sum = kernels::atan2<T, A, true>(sum_y, sum_x), half_diff = kernels::atan2<T, A, true>(diff_y, diff_x);
+  // The pairs' squared lengths: |components| <= 4 keeps them finite.
+  const B sum2 = fmadd(sum_x, sum_x, sum_y * sum_y), diff2 = fmadd(diff_x, diff_x, diff_y * diff_y);
+  const B cross = two * xsimd::sqrt(sum2 * diff2);
   B middle;
   if constexpr (Seq::proper) {
-    middle = two * kernels::atan2<T, A>(diff_len, sum_len);
+    middle = kernels::atan2<T, A, true>(cross, sum2 - diff2);
   } else {
-    middle = (two * kernels::atan2<T, A>(sum_len, diff_len) - B(K::half_pi_hi)) - B(K::half_pi_lo);
+    middle = kernels::atan2<T, A, true>(B(T(4)) * fmadd(w, r_e, p * s), cross);
     if constexpr (Seq::odd) middle = negate<T, A>(middle);
   }
 
   // In lock when the distance to the singular value, 2 atan2(min, max) of the lengths, is at most
-  // the threshold: min <= tan(threshold / 2) max, without another atan2.
-  const B shorter = xsimd::min(sum_len, diff_len), longer = xsimd::max(sum_len, diff_len);
-  const auto locked = shorter <= B(static_cast<T>(params.tan_half_threshold)) * longer;
-  const auto sum_known = diff_len <= sum_len;  // (a + c)/2 determined, (a - c)/2 free
+  // the threshold: min^2 <= tan(threshold / 2)^2 max^2, without another atan2.
+  const B shorter = xsimd::min(sum2, diff2), longer = xsimd::max(sum2, diff2);
+  const auto locked = shorter <= params.tan2_half_threshold * longer;
+  const auto sum_known = diff2 <= sum2;  // (a + c)/2 determined, (a - c)/2 free
   B first = half_sum + half_diff, third = half_sum - half_diff;
   if (params.policy == 0) {  // zero_third
     first = xsimd::select(locked, two * xsimd::select(sum_known, half_sum, half_diff), first);
@@ -105,14 +124,15 @@ GIMBAL_KERNEL_INLINE batch<T, A> angles_from_canonical(batch<T, A> x, batch<T, A
 
 // Angles (out[0..2]) and flags of the quaternion q = (x, y, z, w) for intrinsic sequence Seq.
 template <class T, class A, class Seq>
-GIMBAL_KERNEL_INLINE flags_batch<T, A> euler_from_quat(const batch<T, A> (&q)[4], const decompose_params& params,
+GIMBAL_KERNEL_INLINE flags_batch<T, A> euler_from_quat(const batch<T, A> (&q)[4], const angle_params<T, A>& params,
                                                        batch<T, A> (&out)[3]) noexcept {
   using B = batch<T, A>;
   const B zero(T(0)), one(T(1));
   const auto ok = bounded<T, A>(q[0]) && bounded<T, A>(q[1]) && bounded<T, A>(q[2]) && bounded<T, A>(q[3]);
   B x = xsimd::select(ok, q[0], zero), y = xsimd::select(ok, q[1], zero), z = xsimd::select(ok, q[2], zero),
     w = xsimd::select(ok, q[3], one);
-  const auto valid = ok && unit_norm<T, A>(fmadd(x, x, fmadd(y, y, fmadd(z, z, w * w))), params.tolerance);
+  const B norm2 = fmadd(x, x, fmadd(y, y, fmadd(z, z, w * w)));
+  const auto valid = ok && norm2 >= params.norm2_low && norm2 <= params.norm2_high;
   // q and -q give the same bits (also for angles of exactly +-pi).
   canonical_sign<T, A>(x, y, z, w);
   const B lock = angles_from_canonical<T, A, Seq>(x, y, z, w, params, out);
@@ -126,7 +146,7 @@ GIMBAL_KERNEL_INLINE flags_batch<T, A> euler_from_quat(const batch<T, A> (&q)[4]
 // angles_from_canonical), so matrix_to_euler saves matrix_to_quat's normalisation and the
 // quaternion checks.
 template <class T, class A, class Seq>
-GIMBAL_KERNEL_INLINE flags_batch<T, A> euler_from_matrix(const batch<T, A> (&m)[9], const decompose_params& params,
+GIMBAL_KERNEL_INLINE flags_batch<T, A> euler_from_matrix(const batch<T, A> (&m)[9], const angle_params<T, A>& params,
                                                          batch<T, A> (&out)[3]) noexcept {
   using B = batch<T, A>;
   B v[4];
@@ -143,20 +163,49 @@ template <class T, class A, class Seq>
 void quat_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::size_t n,
                    const decompose_params& params) noexcept {
   using B = batch<T, A>;
-  for_each_batch<T, A, 4, 3>(in, out, lock, n, [&params](const B(&q)[4], B(&angles)[3]) GIMBAL_LAMBDA_INLINE {
-    return euler_from_quat<T, A, Seq>(q, params, angles);
+  const angle_params<T, A> resolved(params);
+  for_each_batch<T, A, 4, 3>(in, out, lock, n, [&resolved](const B(&q)[4], B(&angles)[3]) GIMBAL_LAMBDA_INLINE {
+    return euler_from_quat<T, A, Seq>(q, resolved, angles);
   });
 }
 
 // One chunk: in = the 9 matrix planes, out = {a, b, c} (the intrinsic sequence's order), lock may
-// be null.
+// be null. In two passes over blocks that stay in L1: the matrices to Shepperd's vectors (canonical
+// sign) and a validity plane, then those to angles. The same arithmetic as euler_from_matrix in
+// one pass, but each pass keeps few enough values live to stay in registers (one pass spilled
+// and ran about 20% slower, measured with bench/ matrix_to_euler float in cache). Every lane goes
+// through the same two steps whatever its block or position, so its bits depend on it alone.
 template <class T, class A, class Seq>
 void matrix_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::size_t n,
                      const decompose_params& params) noexcept {
   using B = batch<T, A>;
-  for_each_batch<T, A, 9, 3>(in, out, lock, n, [&params](const B(&m)[9], B(&angles)[3]) GIMBAL_LAMBDA_INLINE {
-    return euler_from_matrix<T, A, Seq>(m, params, angles);
-  });
+  constexpr std::size_t block = 32 * B::size;
+  const angle_params<T, A> resolved(params);
+  alignas(64) T vectors[5][block];
+  T* const stage[5] = {vectors[0], vectors[1], vectors[2], vectors[3], vectors[4]};
+  const T* const staged[5] = {vectors[0], vectors[1], vectors[2], vectors[3], vectors[4]};
+  for (std::size_t at = 0; at < n; at += block) {
+    const std::size_t count = n - at < block ? n - at : block;
+    const T* src[9];
+    for (int e = 0; e < 9; ++e) src[e] = in[e] + at;
+    for_each_batch<T, A, 9, 5, 2>(src, stage, nullptr, count, [&resolved](const B(&m)[9], B(&v)[5]) GIMBAL_LAMBDA_INLINE {
+      B q[4];
+      const auto valid = shepperd_vector<T, A>(m, resolved.tolerance, q);
+      canonical_sign<T, A>(q[0], q[1], q[2], q[3]);
+      for (int k = 0; k < 4; ++k) v[k] = q[k];
+      v[4] = xsimd::select(valid, B(T(1)), B(T(0)));
+      return flags_batch<T, A>(T(0));
+    });
+    T* dst[3] = {out[0] + at, out[1] + at, out[2] + at};
+    for_each_batch<T, A, 5, 3, 2>(staged, dst, lock ? lock + at : nullptr, count,
+                               [&resolved](const B(&v)[5], B(&angles)[3]) GIMBAL_LAMBDA_INLINE {
+      const auto valid = v[4] != B(T(0));
+      const B flag = angles_from_canonical<T, A, Seq>(v[0], v[1], v[2], v[3], resolved, angles);
+      const B nan(std::numeric_limits<T>::quiet_NaN());
+      for (auto& angle : angles) angle = xsimd::select(valid, angle, nan);
+      return xsimd::select(valid, flag, B(T(2)));
+    });
+  }
 }
 
 }  // namespace gimbal::kernels

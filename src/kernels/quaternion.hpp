@@ -43,12 +43,13 @@ GIMBAL_KERNEL_INLINE void store_flags(flags_batch<T, A> flags, std::uint8_t* out
 // The batch loop of an element-wise kernel: In input planes, Out output planes of n elements, and
 // optionally a byte per element (flags_out, may be null). f(in, out) computes one batch and returns
 // its flags. The tail goes through the same f on a zero-padded local copy, so a lane's bits do not
-// depend on its position.
-template <class T, class A, std::size_t In, std::size_t Out, class F>
+// depend on its position. Unroll: 1 or 2 batches per iteration (the same f on each).
+template <class T, class A, std::size_t In, std::size_t Out, std::size_t Unroll = 1, class F>
 GIMBAL_KERNEL_INLINE void for_each_batch(const T* const* in, T* const* out, std::uint8_t* flags_out, std::size_t n,
                                          F&& f) noexcept {
   using B = batch<T, A>;
   constexpr std::size_t W = B::size;
+  static_assert(Unroll == 1 || Unroll == 2);
   // Local copies of the plane pointers: nothing the loop stores to can alias them, so they stay in
   // registers instead of being reloaded after every store.
   const T* src[In];
@@ -56,6 +57,17 @@ GIMBAL_KERNEL_INLINE void for_each_batch(const T* const* in, T* const* out, std:
   for (std::size_t p = 0; p < In; ++p) src[p] = in[p];
   for (std::size_t p = 0; p < Out; ++p) dst[p] = out[p];
   std::size_t i = 0;
+  if constexpr (Unroll == 2) {
+    // Two batches per iteration: their independent dependency chains interleave, for kernels
+    // long enough that one batch's latency does not hide behind the next iteration's work.
+    for (; i + 2 * W <= n; i += 2 * W) {
+      B x[In], y[Out], x1[In], y1[Out];
+      for (std::size_t p = 0; p < In; ++p) x[p] = B::load_unaligned(src[p] + i), x1[p] = B::load_unaligned(src[p] + i + W);
+      const flags_batch<T, A> flags = f(x, y), flags1 = f(x1, y1);
+      for (std::size_t p = 0; p < Out; ++p) y[p].store_unaligned(dst[p] + i), y1[p].store_unaligned(dst[p] + i + W);
+      if (flags_out) store_flags<T, A>(flags, flags_out + i, W), store_flags<T, A>(flags1, flags_out + i + W, W);
+    }
+  }
   for (; i + W <= n; i += W) {
     B x[In], y[Out];
     for (std::size_t p = 0; p < In; ++p) x[p] = B::load_unaligned(src[p] + i);
@@ -206,26 +218,44 @@ void quat_to_matrix(const T* const* in, T* const* out, std::size_t n, double tol
 // lanes are rotations: every |entry| <= 2, |(R^T R - I)(i, j)| <= tolerance, det R > 0; lanes that
 // are not compute on the identity (no FP exception) and must be replaced by the caller.
 template <class T, class A>
-GIMBAL_KERNEL_INLINE auto shepperd_vector(const batch<T, A> (&in)[9], double tolerance, batch<T, A> (&v)[4]) noexcept {
+GIMBAL_KERNEL_INLINE auto shepperd_vector(const batch<T, A> (&in)[9], batch<T, A> tol, batch<T, A> (&v)[4]) noexcept {
   using B = batch<T, A>;
   const B zero(T(0)), one(T(1));
-  auto ok = bounded<T, A>(in[0]);
-  for (int e = 1; e < 9; ++e) ok = ok && bounded<T, A>(in[e]);
+  // Every |entry| <= 2 (false for NaN): on AVX-512 one unsigned compare of the largest magnitude's
+  // bits (NaN's are above every number's), elsewhere a quiet compare per entry.
+  typename B::batch_bool_type ok;
+  if constexpr (is_avx512<A>) {
+    using I = batch<int_for<T>, A>;
+    const I magnitude(static_cast<int_for<T>>(std::is_same_v<T, float> ? 0x7fffffffu : 0x7fffffffffffffffu));
+    I largest = xsimd::bitwise_cast<I>(in[0]) & magnitude;
+    for (int e = 1; e < 9; ++e) {
+      const I bits = xsimd::bitwise_cast<I>(in[e]) & magnitude;
+      if constexpr (std::is_same_v<T, float>) largest = _mm512_max_epu32(largest, bits);
+      else largest = _mm512_max_epu64(largest, bits);
+    }
+    const I limit(std::bit_cast<int_for<T>>(T(2)));
+    if constexpr (std::is_same_v<T, float>) ok = typename B::batch_bool_type(_mm512_cmple_epu32_mask(largest, limit));
+    else ok = typename B::batch_bool_type(_mm512_cmple_epu64_mask(largest, limit));
+  } else {
+    ok = bounded<T, A>(in[0]);
+    for (int e = 1; e < 9; ++e) ok = ok && bounded<T, A>(in[e]);
+  }
   B m[9];
   for (int e = 0; e < 9; ++e) m[e] = xsimd::select(ok, in[e], (e % 4 == 0) ? one : zero);  // else the identity
 
-  // R^T R - I from the columns; det R = c0 . (c1 x c2).
+  // R^T R - I from the columns; det R = c0 . (c1 x c2). All finite here, so the largest of the six
+  // residuals' magnitudes (max is exact) against the tolerance is the six compares in one.
   auto column_dot = [&](int i, int j) GIMBAL_LAMBDA_INLINE { return fmadd(m[i], m[j], fmadd(m[i + 3], m[j + 3], m[i + 6] * m[j + 6])); };
-  const B tol(static_cast<T>(tolerance));
-  auto small = [&](B x) GIMBAL_LAMBDA_INLINE { return xsimd::abs(x) <= tol; };
-  const auto orthonormal = small(column_dot(0, 0) - one) && small(column_dot(1, 1) - one) &&
-                           small(column_dot(2, 2) - one) && small(column_dot(0, 1)) && small(column_dot(0, 2)) &&
-                           small(column_dot(1, 2));
+  const B residual =
+      xsimd::max(xsimd::max(xsimd::max(xsimd::abs(column_dot(0, 0) - one), xsimd::abs(column_dot(1, 1) - one)),
+                            xsimd::abs(column_dot(2, 2) - one)),
+                 xsimd::max(xsimd::max(xsimd::abs(column_dot(0, 1)), xsimd::abs(column_dot(0, 2))),
+                            xsimd::abs(column_dot(1, 2))));
   const B cross0 = fnmadd(m[7], m[5], m[4] * m[8]);  // (c1 x c2) = (m4 m8 - m7 m5, m7 m2 - m1 m8, m1 m5 - m4 m2)
   const B cross1 = fnmadd(m[1], m[8], m[7] * m[2]);
   const B cross2 = fnmadd(m[4], m[2], m[1] * m[5]);
   const B det = fmadd(m[0], cross0, fmadd(m[3], cross1, m[6] * cross2));
-  const auto valid = ok && orthonormal && det > zero;
+  const auto valid = ok && residual <= tol && det > zero;
 
   // 4w^2, 4x^2, 4y^2, 4z^2 from the trace and the diagonal; the largest is >= 1 (they sum to 4).
   const B dw = one + m[0] + m[4] + m[8];
@@ -234,9 +264,12 @@ GIMBAL_KERNEL_INLINE auto shepperd_vector(const batch<T, A> (&in)[9], double tol
   const B dz = one - m[0] - m[4] + m[8];
   const B wx = m[7] - m[5], wy = m[2] - m[6], wz = m[3] - m[1];  // 4wx, 4wy, 4wz
   const B xy = m[1] + m[3], xz = m[2] + m[6], yz = m[5] + m[7];  // 4xy, 4xz, 4yz
-  const auto use_w = dw >= dx && dw >= dy && dw >= dz;
-  const auto use_x = dx >= dy && dx >= dz;
+  // The first of w, x, y, z whose number is the largest, with three compares: x's is
+  // dx >= dy && dx >= dz, i.e. dx == max(dx, dy, dz); w's is dw >= that max.
   const auto use_y = dy >= dz;
+  const B largest_xyz = xsimd::max(dx, xsimd::max(dy, dz));
+  const auto use_x = dx == largest_xyz;
+  const auto use_w = dw >= largest_xyz;
   v[0] = xsimd::select(use_w, wx, xsimd::select(use_x, dx, xsimd::select(use_y, xy, xz)));
   v[1] = xsimd::select(use_w, wy, xsimd::select(use_x, xy, xsimd::select(use_y, dy, yz)));
   v[2] = xsimd::select(use_w, wz, xsimd::select(use_x, xz, xsimd::select(use_y, yz, dz)));
@@ -249,7 +282,7 @@ template <class T, class A>
 GIMBAL_KERNEL_INLINE auto quat_from_matrix(const batch<T, A> (&in)[9], double tolerance, batch<T, A> (&q)[4]) noexcept {
   using B = batch<T, A>;
   B v[4];
-  const auto valid = shepperd_vector<T, A>(in, tolerance, v);
+  const auto valid = shepperd_vector<T, A>(in, B(static_cast<T>(tolerance)), v);
   const B inv_norm = B(T(1)) / xsimd::sqrt(fmadd(v[0], v[0], fmadd(v[1], v[1], fmadd(v[2], v[2], v[3] * v[3]))));
   for (int k = 0; k < 4; ++k) q[k] = v[k] * inv_norm;
   canonical_sign<T, A>(q[0], q[1], q[2], q[3]);
