@@ -131,32 +131,58 @@ GIMBAL_KERNEL_INLINE batch<T, A> where_negative(batch<T, A> x, batch<T, A> if_se
 // atan2(y, x) per lane, as C99 Annex F / std::atan2 for every input (see the top of this file).
 // Call it qualified, kernels::atan2<T, A>(y, x): unqualified, argument-dependent lookup also finds
 // xsimd::atan2 and the call is ambiguous.
-// Finite: the caller guarantees finite y and x (the decompositions, whose inputs are checked
-// first). The same bits as the general path for those, with less work: no NaN lanes to find,
-// and step 2's guard is t = n / max(d, smallest subnormal), which is 0 / tiny = 0 where both are
-// zero and n / d everywhere else; n == d != 0 is then t == 1 exactly (below 1, n <= d - ulp(d)
-// puts n / d at most 1 - 2^-24 resp. 2^-53, a number of T, so correct rounding keeps it below).
-template <class T, class A, bool Finite = false>
+// Domain: what the caller guarantees about (y, x), for less work with the same bits.
+// - any: nothing (the public atan2).
+// - finite: finite y and x (the decompositions, whose inputs are checked first). No NaN lanes to
+//   find, and step 2's guard only replaces a zero d by 1 (0 / 1 = 0 where both are zero; on
+//   AVX-512 one vfixupimm, no mask; not max(d, smallest subnormal), whose subnormal divisor cost
+//   2.5x the whole decomposition on this Zen 5 where a pair is (0, 0), as at exact lock). n == d
+//   != 0 is then t == 1 exactly (below 1, n <= d - ulp(d) puts n / d at most 1 - 2^-24 resp.
+//   2^-53, a number of T, so correct rounding keeps it below). k pi/2 is selected, not multiplied.
+// - finite_x_nonnegative, finite_y_nonnegative: also x, resp. y, is +0 or positive (sign bit
+//   clear): the branches for the other sign drop out.
+enum class atan2_domain { any, finite, finite_x_nonnegative, finite_y_nonnegative };
+
+template <class T, class A, atan2_domain Domain = atan2_domain::any>
 GIMBAL_KERNEL_INLINE batch<T, A> atan2(batch<T, A> y, batch<T, A> x) noexcept {
   using B = batch<T, A>;
   using K = atan2_constants<T>;
   const B sign_bit(T(-0.0));
   const B zero(T(0)), one(T(1));
-  if constexpr (Finite) {
-    const B ax = xsimd::abs(x), ay = xsimd::abs(y);
+  if constexpr (Domain != atan2_domain::any) {
+    constexpr bool x_nonnegative = Domain == atan2_domain::finite_x_nonnegative;
+    constexpr bool y_nonnegative = Domain == atan2_domain::finite_y_nonnegative;
+    // x's sign bit set ? if_set : if_clear.
+    auto by_x_sign = [x](B if_set, B if_clear) GIMBAL_LAMBDA_INLINE {
+      if constexpr (x_nonnegative) return if_clear;
+      else return detail_atan2::where_negative<T, A>(x, if_set, if_clear);
+    };
+    const B ax = x_nonnegative ? x : xsimd::abs(x), ay = y_nonnegative ? y : xsimd::abs(y);
     const auto swap = ay > ax;
     const B d = xsimd::max(ax, ay);
-    const B t = xsimd::min(ax, ay) / xsimd::max(d, B(std::numeric_limits<T>::denorm_min()));
+    B divisor;
+    if constexpr (is_avx512<A>) {
+      // Token response table: class 2 (+-0) -> response 0xA (+1.0); every other class -> 0 (d).
+      using I = batch<int_for<T>, A>;
+      if constexpr (std::is_same_v<T, float>) divisor = _mm512_fixupimm_ps(d, d, I(0xA00), 0);
+      else divisor = _mm512_fixupimm_pd(d, d, I(0xA00), 0);
+    } else {
+      divisor = xsimd::select(d == zero, one, d);
+    }
+    const B t = xsimd::min(ax, ay) / divisor;
     const B z = t * t;
     const B q = horner<T, A>(z, K::poly) * z;
-    const B k = xsimd::select(swap, one, detail_atan2::where_negative<T, A>(x, B(T(2)), zero));
-    const B st = t ^ ((x & sign_bit) ^ xsimd::select(swap, sign_bit, zero));
-    const B hi = k * B(K::half_pi_hi), lo = k * B(K::half_pi_lo);
+    // k pi/2 as hi + lo for k = swap ? 1 : (x negative ? 2 : 0): the products k * part, zeros'
+    // signs included (0 * lo is -0 where lo < 0).
+    const B hi = xsimd::select(swap, B(K::half_pi_hi), by_x_sign(B(2 * K::half_pi_hi), B(0 * K::half_pi_hi)));
+    const B lo = xsimd::select(swap, B(K::half_pi_lo), by_x_sign(B(2 * K::half_pi_lo), B(0 * K::half_pi_lo)));
+    const B st = x_nonnegative ? t ^ xsimd::select(swap, sign_bit, zero)
+                               : t ^ ((x & sign_bit) ^ xsimd::select(swap, sign_bit, zero));
     const B sum = hi + st;
     const B err = (hi - sum) + st;
     B r = sum + fmadd(st, q, err + lo);
-    r = xsimd::select(t == one, detail_atan2::where_negative<T, A>(x, B(K::three_quarter_pi), B(K::quarter_pi)), r);
-    return r | (y & sign_bit);
+    r = xsimd::select(t == one, by_x_sign(B(K::three_quarter_pi), B(K::quarter_pi)), r);
+    return y_nonnegative ? r : r | (y & sign_bit);
   }
   const auto nan = detail_atan2::nan_lanes<T, A>(x) || detail_atan2::nan_lanes<T, A>(y);
   const B ax = xsimd::select(nan, zero, xsimd::abs(x));  // no NaN beyond this point

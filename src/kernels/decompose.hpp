@@ -91,15 +91,16 @@ GIMBAL_KERNEL_INLINE batch<T, A> angles_from_canonical(batch<T, A> x, batch<T, A
   } else {
     sum_x = w + r_e, sum_y = p + s, diff_x = w - r_e, diff_y = p - s;
   }
-  const B half_sum = kernels::atan2<T, A, true>(sum_y, sum_x), half_diff = kernels::atan2<T, A, true>(diff_y, diff_x);
+  constexpr atan2_domain finite = atan2_domain::finite;
+  const B half_sum = kernels::atan2<T, A, finite>(sum_y, sum_x), half_diff = kernels::atan2<T, A, finite>(diff_y, diff_x);
   // The pairs' squared lengths: |components| <= 4 keeps them finite.
   const B sum2 = fmadd(sum_x, sum_x, sum_y * sum_y), diff2 = fmadd(diff_x, diff_x, diff_y * diff_y);
   const B cross = two * xsimd::sqrt(sum2 * diff2);
   B middle;
   if constexpr (Seq::proper) {
-    middle = kernels::atan2<T, A, true>(cross, sum2 - diff2);
+    middle = kernels::atan2<T, A, atan2_domain::finite_y_nonnegative>(cross, sum2 - diff2);
   } else {
-    middle = kernels::atan2<T, A, true>(B(T(4)) * fmadd(w, r_e, p * s), cross);
+    middle = kernels::atan2<T, A, atan2_domain::finite_x_nonnegative>(B(T(4)) * fmadd(w, r_e, p * s), cross);
     if constexpr (Seq::odd) middle = negate<T, A>(middle);
   }
 

@@ -240,8 +240,14 @@ GIMBAL_KERNEL_INLINE auto shepperd_vector(const batch<T, A> (&in)[9], batch<T, A
     ok = bounded<T, A>(in[0]);
     for (int e = 1; e < 9; ++e) ok = ok && bounded<T, A>(in[e]);
   }
+  // Lanes that fail compute on the identity instead; where every lane passes (the rule), the
+  // selects would give back the entries unchanged and are skipped.
   B m[9];
-  for (int e = 0; e < 9; ++e) m[e] = xsimd::select(ok, in[e], (e % 4 == 0) ? one : zero);  // else the identity
+  if (xsimd::all(ok)) [[likely]] {
+    for (int e = 0; e < 9; ++e) m[e] = in[e];
+  } else {
+    for (int e = 0; e < 9; ++e) m[e] = xsimd::select(ok, in[e], (e % 4 == 0) ? one : zero);
+  }
 
   // R^T R - I from the columns; det R = c0 . (c1 x c2). All finite here, so the largest of the six
   // residuals' magnitudes (max is exact) against the tolerance is the six compares in one.
