@@ -62,7 +62,7 @@ void convert_euler(const convention& from, const convention& to, std::span<const
                            const T* const angles[3] = {src[0], src[1], src[2]};
                            detail::through_quaternions<T, 3>(angles, dst, flags, n, to_euler, params,
                                                      [&](const T* const* ap, T* const* qp, std::size_t count) {
-                                                       to_quat(ap, qp, count);
+                                                       to_quat(ap, qp, count, false);
                                                      });
                          });
 }

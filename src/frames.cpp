@@ -168,7 +168,7 @@ void map_euler(const convention& from, const coordinate_frame& from_frame, const
         const T* const angles[3] = {src[0], src[1], src[2]};
         detail::through_quaternions<T, 3>(angles, dst, flags, n, to_euler, params,
                                           [&](const T* const* ap, T* const* qp, std::size_t count) {
-                                            to_quat(ap, qp, count);
+                                            to_quat(ap, qp, count, false);
                                             if (same_frame) return;
                                             // In place, each batch loaded before it is stored.
                                             const T* const mapped[4] = {qp[m.source[0]], qp[m.source[1]],

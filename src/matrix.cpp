@@ -6,23 +6,10 @@
 
 #include "dispatch.hpp"
 #include "parallel.hpp"
+#include "planes.hpp"
 #include "validate.hpp"
 
 namespace gimbal {
-
-namespace {
-constexpr const char* plane_names[9] = {"out[0]", "out[1]", "out[2]", "out[3]", "out[4]",
-                                        "out[5]", "out[6]", "out[7]", "out[8]"};
-
-// Whether the nine output planes start at the same offset within a 4 KiB page.
-template <class T>
-bool same_page_offset(const matrix_planes<T>& out) noexcept {
-  const std::uintptr_t offset = reinterpret_cast<std::uintptr_t>(out[0].data()) % 4096;
-  for (int e = 1; e < 9; ++e)
-    if (reinterpret_cast<std::uintptr_t>(out[e].data()) % 4096 != offset) return false;
-  return true;
-}
-}  // namespace
 
 template <real T>
 void euler_to_matrix(const convention& conv, std::span<const std::type_identity_t<T>> a,
@@ -37,7 +24,7 @@ void euler_to_matrix(const convention& conv, std::span<const std::type_identity_
   }
   std::uintptr_t starts[12];  // the 9 outputs, then the 3 inputs
   for (int e = 0; e < 9; ++e) {
-    const detail::arg o(plane_names[e], out[e]);
+    const detail::arg o(detail::matrix_out_names[e], out[e]);
     detail::require_count(fn, o, n, "a");
     detail::require_data(fn, o);
     starts[e] = o.begin();
@@ -45,9 +32,9 @@ void euler_to_matrix(const convention& conv, std::span<const std::type_identity_
   for (int k = 0; k < 3; ++k) starts[9 + k] = inputs[k].begin();
   if (detail::any_output_overlaps(starts, 9, 12, n * sizeof(T))) [[unlikely]] {
     for (int e = 0; e < 9; ++e) {  // which pair, for the message
-      const detail::arg o(plane_names[e], out[e]);
+      const detail::arg o(detail::matrix_out_names[e], out[e]);
       for (const auto& in : inputs) detail::require_disjoint(fn, o, in);
-      for (int f = 0; f < e; ++f) detail::require_disjoint(fn, o, detail::arg(plane_names[f], out[f]));
+      for (int f = 0; f < e; ++f) detail::require_disjoint(fn, o, detail::arg(detail::matrix_out_names[f], out[f]));
     }
   }
   const detail::kernel_table& table = detail::select_table(options.target);
@@ -66,7 +53,7 @@ void euler_to_matrix(const convention& conv, std::span<const std::type_identity_
   // rows matrix/*/avx512-stream[-pages] vs -nostream[-pages].
   const std::size_t out_bytes = 9 * n * sizeof(T);
   const bool stream = options.streaming_min_bytes == exec::use_default_streaming
-                          ? out_bytes >= stream_threshold_bytes() && same_page_offset(out)
+                          ? out_bytes >= stream_threshold_bytes() && detail::same_page_offset(out)
                           : out_bytes >= options.streaming_min_bytes;
 
   detail::for_each_chunk(n, options, 2 * detail::chunk_elements, [&](std::size_t begin, std::size_t end) {

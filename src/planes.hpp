@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "gimbal/exec.hpp"
@@ -35,6 +36,17 @@ void run_planes(std::size_t n, const exec& options, const std::array<const T*, I
     for (std::size_t k = 0; k < Out; ++k) dst[k] = out[k] + begin;
     kernel(src, dst, end - begin);
   });
+}
+
+// Whether the planes all start at the same offset within a 4 KiB page: the condition under which
+// the default streams (non-temporal stores into planes at different page offsets ran slower than
+// normal ones here; see matrix.cpp and quaternion.cpp).
+template <class T, std::size_t N>
+bool same_page_offset(const std::array<std::span<T>, N>& planes) noexcept {
+  const std::uintptr_t offset = reinterpret_cast<std::uintptr_t>(planes[0].data()) % 4096;
+  for (std::size_t k = 1; k < N; ++k)
+    if (reinterpret_cast<std::uintptr_t>(planes[k].data()) % 4096 != offset) return false;
+  return true;
 }
 
 template <class T, std::size_t N>

@@ -315,6 +315,31 @@ TEST_P(Atan2, RaisesNoFloatingPointException) {
   });
 }
 
+}  // namespace
+
+// tests/kernels/atan2_domains_<target>.cpp: the number of (y, x) pairs where kernels::atan2 in its
+// restricted domains (finite, finite_x_nonnegative, finite_y_nonnegative: the decompositions'
+// calls) differs in bits from its general path; `checked` gets the number of pairs compared.
+namespace kernel_checks {
+std::size_t atan2_domain_mismatches_sse2(std::size_t& checked);
+std::size_t atan2_domain_mismatches_avx2(std::size_t& checked);
+std::size_t atan2_domain_mismatches_avx512(std::size_t& checked);
+}  // namespace kernel_checks
+
+namespace {
+
+TEST(Atan2Domains, RestrictedDomainsGiveTheGeneralPathsBits) {
+  for (simd_target t : test::supported_targets()) {
+    std::size_t checked = 0, bad = 0;
+    if (t == simd_target::sse2) bad = kernel_checks::atan2_domain_mismatches_sse2(checked);
+    else if (t == simd_target::avx2) bad = kernel_checks::atan2_domain_mismatches_avx2(checked);
+    else if (t == simd_target::avx512) bad = kernel_checks::atan2_domain_mismatches_avx512(checked);
+    else continue;  // scalar: std::atan2, no kernel template
+    EXPECT_GT(checked, 800000u) << target_name(t);
+    EXPECT_EQ(bad, 0u) << target_name(t) << ": " << bad << " of " << checked << " pairs differ";
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Targets, Atan2, testing::ValuesIn(test::supported_targets_and_types()),
                          test::target_and_type_name);
 

@@ -310,6 +310,40 @@ TEST_P(Quaternion, ThreadCountsGiveIdenticalBits) {
   });
 }
 
+// Non-temporal stores (an explicit exec::streaming_min_bytes; the default never streams) give the
+// same bits as normal ones: with the planes in the same alignment phase (streamed, with a padded
+// head) and not (normal stores), at sizes around the width and across the AVX-512 unchecked blocks
+// (32 batches), with huge and non-finite angles in some blocks (their re-check) and not in others.
+TEST_P(Quaternion, EulerToQuatStreamingGivesTheSameBits) {
+  test::with_type(GetParam().type, [&]<class T>() {
+    const std::size_t w = width(std::is_same_v<T, float>);
+    std::vector<std::size_t> sizes = tail_sizes(w);
+    sizes.push_back(64 * w + 3);
+    sizes.push_back(200 * w + w / 2 + 1);
+    const std::array<std::size_t, 4> phases[] = {{1, 1, 1, 1}, {0, 1, 2, 3}};
+    for (const char* name : {"zyx", "xzx", "YXZ"})
+      for (std::size_t n : sizes)
+        for (const auto& offsets : phases) {
+          const convention conv = convention::parse(name);
+          auto t = test::random_triples<T>(conv, angle_range::ordinary, n, 5 + n);
+          for (std::size_t i = 40 * w; i < n && i < 41 * w; ++i) t.b[i] = static_cast<T>(i % 3 == 0 ? 1e30 : -1e25);
+          if (n > 70 * w) t.a[70 * w] = std::numeric_limits<T>::infinity(), t.c[70 * w + 1] = nan_v<T>;
+          std::vector<std::vector<test::bits_of>> runs;
+          for (std::size_t streaming : {std::size_t{0}, std::numeric_limits<std::size_t>::max(), exec::use_default_streaming}) {
+            offset_planes<T, 4> out(n, offsets, nan_v<T>);
+            euler_to_quat<T>(conv, t.a, t.b, t.c, out.planes(),
+                             {.threads = 0, .target = target(), .streaming_min_bytes = streaming});
+            std::vector<test::bits_of> all;
+            for (int k = 0; k < 4; ++k)
+              for (std::size_t i = 0; i < n; ++i) all.push_back(test::bits(out[k][i]));
+            runs.push_back(std::move(all));
+          }
+          EXPECT_EQ(runs[0], runs[1]) << name << " n=" << n << " offset " << offsets[1];
+          EXPECT_EQ(runs[0], runs[2]) << name << " n=" << n << " offset " << offsets[1];
+        }
+  });
+}
+
 TEST_P(Quaternion, RejectsBadSpansBeforeWriting) {
   test::with_type(GetParam().type, [&]<class T>() {
     const std::size_t n = 10;

@@ -56,6 +56,8 @@ inline constexpr double rotation_tolerance = 1e-4;
 //   products and the sum (the two terms of a component weigh at most 1 together). Errors of the
 //   same sign do add up: 2.1e-7 seen in float on sse2 (tests/test_quaternion.cpp
 //   EulerToQuatErrorsAddUpWithinTheBound, found by fuzzing); the median error is 4e-8.
+// - Streaming: only with an explicit exec::streaming_min_bytes (the default never streams: it was
+//   measured slower here, the kernel being compute-bound); the bits are the same either way.
 template <real T>
 void euler_to_quat(const convention& conv, std::span<const std::type_identity_t<T>> a,
                    std::span<const std::type_identity_t<T>> b, std::span<const std::type_identity_t<T>> c,

@@ -144,11 +144,15 @@ GIMBAL_KERNEL_INLINE void compose_matrix_flagged(batch<T, A> a, batch<T, A> b, b
   compose_matrix_fast<T, A, Seq>(a, b, c, ta, tb, tc, m);
 }
 
-// One chunk: n orientations from a, b, c to out[0..8]. `stream`: use non-temporal stores where the
-// outputs allow (all 9 planes with the same alignment phase); the head and tail that do not fill a
-// whole aligned batch go through the same SIMD code on a padded local copy.
-template <class T, class A, class Seq>
-void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::size_t n, bool stream) noexcept {
+// The batch loop of the kernels from three angle planes to Out output planes (euler_to_matrix,
+// euler_to_quat): checked(a, b, c, out) computes one batch for any angles; flagged(a, b, c, flags,
+// out) the same bits where every lane is inside the fast window, marking the lanes that are not in
+// flags (AVX-512 only, see flag_outside_window). `stream`: non-temporal stores where the outputs
+// allow (all planes with the same alignment phase); the head and tail that do not fill a whole
+// aligned batch go through `checked` on a padded local copy.
+template <class T, class A, std::size_t Out, class Checked, class Flagged>
+GIMBAL_KERNEL_INLINE void for_each_angle_batch(const T* a, const T* b, const T* c, T* const* out, std::size_t n,
+                                               bool stream, Checked checked_fn, Flagged flagged_fn) noexcept {
   using B = batch<T, A>;
   constexpr std::size_t W = B::size;
   constexpr std::size_t bytes = sizeof(B);
@@ -156,9 +160,9 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
   auto padded = [&](std::size_t at, std::size_t count) {
     alignas(64) T la[W] = {}, lb[W] = {}, lc[W] = {};
     for (std::size_t k = 0; k < count; ++k) la[k] = a[at + k], lb[k] = b[at + k], lc[k] = c[at + k];
-    B m[9];
-    compose_matrix<T, A, Seq>(B::load_aligned(la), B::load_aligned(lb), B::load_aligned(lc), m);
-    for (int e = 0; e < 9; ++e) {
+    B m[Out];
+    checked_fn(B::load_aligned(la), B::load_aligned(lb), B::load_aligned(lc), m);
+    for (std::size_t e = 0; e < Out; ++e) {
       alignas(64) T lo[W];
       m[e].store_aligned(lo);
       for (std::size_t k = 0; k < count; ++k) out[e][at + k] = lo[k];
@@ -171,22 +175,22 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
   const T* const pa = a;
   const T* const pb = b;
   const T* const pc = c;
-  T* o[9];
-  for (int e = 0; e < 9; ++e) o[e] = out[e];
+  T* o[Out];
+  for (std::size_t e = 0; e < Out; ++e) o[e] = out[e];
 
   // The whole batches from `begin` on; returns the end. On AVX-512, in blocks: a block runs
-  // unchecked (compose_matrix_flagged: no branch per batch), and in the rare block with a lane
-  // outside the fast window (a huge or non-finite angle) every batch is computed again, checked,
-  // over the garbage. A lane gets the same bits either way. Measured (float, N = 32768): 3-5% faster
-  // than the checked loop, which branches on every batch's angles (a copy of that loop with the
-  // branch simply removed, not a correct kernel, was 7% faster). SSE2 and AVX2 keep the checked
+  // unchecked (`flagged`: no branch per batch), and in the rare block with a lane outside the fast
+  // window (a huge or non-finite angle) every batch is computed again, checked, over the garbage.
+  // A lane gets the same bits either way. Measured for euler_to_matrix (float, N = 32768): 3-5%
+  // faster than the checked loop, which branches on every batch's angles (a copy of that loop with
+  // the branch simply removed, not a correct kernel, was 7% faster). SSE2 and AVX2 keep the checked
   // loop: without vrangep and vpternlog the unchecked path's clamp and flags cost more than the check.
   auto whole_batches = [&](std::size_t begin, auto store) GIMBAL_LAMBDA_INLINE {
     const std::size_t end = begin + (n - begin) / W * W;
     auto checked = [&](std::size_t from, std::size_t to) GIMBAL_LAMBDA_INLINE {
       for (std::size_t j = from; j < to; j += W) {
-        B m[9];
-        compose_matrix<T, A, Seq>(B::load_unaligned(pa + j), B::load_unaligned(pb + j), B::load_unaligned(pc + j), m);
+        B m[Out];
+        checked_fn(B::load_unaligned(pa + j), B::load_unaligned(pb + j), B::load_unaligned(pc + j), m);
         store(j, m);
       }
     };
@@ -196,9 +200,8 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
         const std::size_t stop = end - at > block ? at + block : end;
         batch<int_for<T>, A> flags(0);
         for (std::size_t j = at; j < stop; j += W) {
-          B m[9];
-          compose_matrix_flagged<T, A, Seq>(B::load_unaligned(pa + j), B::load_unaligned(pb + j),
-                                            B::load_unaligned(pc + j), flags, m);
+          B m[Out];
+          flagged_fn(B::load_unaligned(pa + j), B::load_unaligned(pb + j), B::load_unaligned(pc + j), flags, m);
           store(j, m);
         }
         if (!all_inside_window<T, A>(flags)) [[unlikely]] checked(at, stop);
@@ -213,7 +216,7 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
   std::size_t i = 0;
   if (stream) {
     const auto phase = reinterpret_cast<std::uintptr_t>(o[0]) % bytes;
-    for (int e = 1; e < 9; ++e)
+    for (std::size_t e = 1; e < Out; ++e)
       if (reinterpret_cast<std::uintptr_t>(o[e]) % bytes != phase) stream = false;
     if (phase % sizeof(T) != 0) stream = false;
     if (stream) {
@@ -221,16 +224,28 @@ void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::siz
       if (head > n) head = n;
       if (head) padded(0, head);
       i = head;
-      i = whole_batches(i, [&](std::size_t at, const B(&m)[9]) GIMBAL_LAMBDA_INLINE {
-        for (int e = 0; e < 9; ++e) store_stream<T, A>(o[e] + at, m[e]);
+      i = whole_batches(i, [&](std::size_t at, const B(&m)[Out]) GIMBAL_LAMBDA_INLINE {
+        for (std::size_t e = 0; e < Out; ++e) store_stream<T, A>(o[e] + at, m[e]);
       });
       stream_fence<A>();
     }
   }
-  i = whole_batches(i, [&](std::size_t at, const B(&m)[9]) GIMBAL_LAMBDA_INLINE {
-    for (int e = 0; e < 9; ++e) m[e].store_unaligned(o[e] + at);
+  i = whole_batches(i, [&](std::size_t at, const B(&m)[Out]) GIMBAL_LAMBDA_INLINE {
+    for (std::size_t e = 0; e < Out; ++e) m[e].store_unaligned(o[e] + at);
   });
   if (i < n) padded(i, n - i);
+}
+
+// One chunk: n orientations from a, b, c to out[0..8] (see for_each_angle_batch).
+template <class T, class A, class Seq>
+void euler_to_matrix(const T* a, const T* b, const T* c, T* const* out, std::size_t n, bool stream) noexcept {
+  using B = batch<T, A>;
+  for_each_angle_batch<T, A, 9>(
+      a, b, c, out, n, stream,
+      [](B x, B y, B z, B(&m)[9]) GIMBAL_LAMBDA_INLINE { compose_matrix<T, A, Seq>(x, y, z, m); },
+      [](B x, B y, B z, batch<int_for<T>, A>& flags, B(&m)[9]) GIMBAL_LAMBDA_INLINE {
+        if constexpr (is_avx512<A>) compose_matrix_flagged<T, A, Seq>(x, y, z, flags, m);
+      });
 }
 
 }  // namespace gimbal::kernels

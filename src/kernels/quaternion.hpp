@@ -102,13 +102,18 @@ GIMBAL_KERNEL_INLINE auto bounded(batch<T, A> x) noexcept {
 
 // q or -q: w >= 0, and where w == 0 the first non-zero of x, y, z positive; w == 0 becomes +0.
 // Sign bits and == only, so NaN raises nothing.
+// Where no lane has w == 0 (the rule), w alone decides: the same bits without the three compares
+// and selects, which cost a fifth of euler_to_quat (measured on AVX-512 float in cache).
 template <class T, class A>
 GIMBAL_KERNEL_INLINE void canonical_sign(batch<T, A>& x, batch<T, A>& y, batch<T, A>& z, batch<T, A>& w) noexcept {
   using B = batch<T, A>;
   const B zero(T(0)), sign_bit(T(-0.0));
-  B decides = xsimd::select(y == zero, z, y);
-  decides = xsimd::select(x == zero, decides, x);
-  decides = xsimd::select(w == zero, decides, w);
+  B decides = w;
+  if (xsimd::any(w == zero)) [[unlikely]] {
+    decides = xsimd::select(y == zero, z, y);
+    decides = xsimd::select(x == zero, decides, x);
+    decides = xsimd::select(w == zero, decides, w);
+  }
   const B flip = decides & sign_bit;
   x = x ^ flip;
   y = y ^ flip;
@@ -118,18 +123,12 @@ GIMBAL_KERNEL_INLINE void canonical_sign(batch<T, A>& x, batch<T, A>& y, batch<T
 
 // ---- Euler angles -> quaternion ----
 
-// The quaternion of R_i(a) R_j(b) R_k(c) (intrinsic sequence Seq), canonical sign.
+// The quaternion of R_i(a) R_j(b) R_k(c) (intrinsic sequence Seq), canonical sign, from the sines
+// and cosines of the half angles, the sines negated for odd sequences (Rcanon(-a, -b, -c)).
 template <class T, class A, class Seq>
-GIMBAL_KERNEL_INLINE void quat_from_euler(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&q)[4]) noexcept {
+GIMBAL_KERNEL_INLINE void quat_from_half_angles(batch<T, A> sa, batch<T, A> ca, batch<T, A> sb, batch<T, A> cb,
+                                                batch<T, A> sc, batch<T, A> cc, batch<T, A> (&q)[4]) noexcept {
   using B = batch<T, A>;
-  const B half(T(0.5));
-  B sa, ca, sb, cb, sc, cc;  // of the half angles
-  sincos<T, A>(a * half, sa, ca);
-  sincos<T, A>(b * half, sb, cb);
-  sincos<T, A>(c * half, sc, cc);
-  if constexpr (Seq::odd) {  // Rcanon(-a, -b, -c)
-    sa = negate<T, A>(sa), sb = negate<T, A>(sb), sc = negate<T, A>(sc);
-  }
   B w, x, y, z;  // Rcanon's quaternion
   if constexpr (!Seq::proper) {
     // (ca + sa i)(cb + sb j)(cc + sc k)
@@ -158,14 +157,53 @@ GIMBAL_KERNEL_INLINE void quat_from_euler(batch<T, A> a, batch<T, A> b, batch<T,
   canonical_sign<T, A>(q[0], q[1], q[2], q[3]);
 }
 
-// One chunk: in = {a, b, c}, out = {x, y, z, w}.
+// The quaternion of R_i(a) R_j(b) R_k(c), any angles.
 template <class T, class A, class Seq>
-void euler_to_quat(const T* const* in, T* const* out, std::size_t n) noexcept {
+GIMBAL_KERNEL_INLINE void quat_from_euler(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&q)[4]) noexcept {
   using B = batch<T, A>;
-  for_each_batch<T, A, 3, 4>(in, out, nullptr, n, [](const B(&x)[3], B(&q)[4]) GIMBAL_LAMBDA_INLINE {
-    quat_from_euler<T, A, Seq>(x[0], x[1], x[2], q);
-    return flags_batch<T, A>(T(0));
-  });
+  const B half(T(0.5));
+  B sa, ca, sb, cb, sc, cc;  // of the half angles
+  sincos<T, A>(a * half, sa, ca);
+  sincos<T, A>(b * half, sb, cb);
+  sincos<T, A>(c * half, sc, cc);
+  if constexpr (Seq::odd) sa = negate<T, A>(sa), sb = negate<T, A>(sb), sc = negate<T, A>(sc);
+  quat_from_half_angles<T, A, Seq>(sa, ca, sb, cb, sc, cc, q);
+}
+
+// The same batch unchecked (AVX-512), as compose_matrix_flagged: quat_from_euler's bits where every
+// half angle is inside the fast window (sincos's fast path: the same reduction and polynomials),
+// the lanes that are not marked in `flags`, and finite or NaN garbage for them.
+template <class T, class A, class Seq>
+GIMBAL_KERNEL_INLINE void quat_from_euler_flagged(batch<T, A> a, batch<T, A> b, batch<T, A> c,
+                                                  batch<int_for<T>, A>& flags, batch<T, A> (&q)[4]) noexcept {
+  using B = batch<T, A>;
+  const B half(T(0.5));
+  const B ha = clamp_to_fast_range<T, A>(a * half), hb = clamp_to_fast_range<T, A>(b * half),
+          hc = clamp_to_fast_range<T, A>(c * half);
+  // Odd sequences negate the sines; the reduction folds that into the quadrant for free (the same
+  // bits as negating them: the polynomial is the same, only its sign differs).
+  constexpr bool odd = Seq::odd;
+  const B ta = shift_fast<T, A, odd>(ha), tb = shift_fast<T, A, odd>(hb), tc = shift_fast<T, A, odd>(hc);
+  flag_outside_window<T, A>(flags, ta, tb, tc);
+  B r[3], s[3], co[3];
+  batch<int_for<T>, A> quadrant[3];
+  reduce_shifted<T, A, odd>(ha, ta, r[0], quadrant[0]);
+  reduce_shifted<T, A, odd>(hb, tb, r[1], quadrant[1]);
+  reduce_shifted<T, A, odd>(hc, tc, r[2], quadrant[2]);
+  for (int k = 0; k < 3; ++k) sincos_from_reduced<T, A, odd>(r[k], quadrant[k], s[k], co[k]);
+  quat_from_half_angles<T, A, Seq>(s[0], co[0], s[1], co[1], s[2], co[2], q);
+}
+
+// One chunk: in = {a, b, c}, out = {x, y, z, w}; `stream` as for_each_angle_batch.
+template <class T, class A, class Seq>
+void euler_to_quat(const T* const* in, T* const* out, std::size_t n, bool stream) noexcept {
+  using B = batch<T, A>;
+  for_each_angle_batch<T, A, 4>(
+      in[0], in[1], in[2], out, n, stream,
+      [](B x, B y, B z, B(&q)[4]) GIMBAL_LAMBDA_INLINE { quat_from_euler<T, A, Seq>(x, y, z, q); },
+      [](B x, B y, B z, batch<int_for<T>, A>& flags, B(&q)[4]) GIMBAL_LAMBDA_INLINE {
+        if constexpr (is_avx512<A>) quat_from_euler_flagged<T, A, Seq>(x, y, z, flags, q);
+      });
 }
 
 // ---- Quaternion -> matrix ----

@@ -24,10 +24,11 @@ using euler_matrix_fn = void (*)(const T* a, const T* b, const T* c, T* const* o
 template <class T>
 using sincos_fn = void (*)(const T* x, T* sin_out, T* cos_out, std::size_t n) noexcept;
 
-// One chunk of an element-wise conversion between planes: in and out already offset, n elements.
-// euler_to_quat: in = {a, b, c}, out = {x, y, z, w}.
+// One chunk of euler_to_quat: in = {a, b, c}, out = {x, y, z, w}, already offset, n elements;
+// `stream`: non-temporal stores where the four planes allow (the same alignment phase).
 template <class T>
-using planes_fn = void (*)(const T* const* in, T* const* out, std::size_t n) noexcept;
+using euler_quat_fn = void (*)(const T* const* in, T* const* out, std::size_t n, bool stream) noexcept;
+// One chunk of an element-wise conversion between planes: in and out already offset, n elements.
 // quat_to_matrix (in 4 planes, out 9) and matrix_to_quat (in 9, out 4); `tolerance`: see
 // rotation_tolerance (quaternion.hpp).
 template <class T>
@@ -68,7 +69,7 @@ template <class T>
 struct typed_kernels {
   euler_matrix_fn<T> euler_to_matrix[12];
   sincos_fn<T> sincos;
-  planes_fn<T> euler_to_quat[12];
+  euler_quat_fn<T> euler_to_quat[12];
   checked_planes_fn<T> quat_to_matrix;
   checked_planes_fn<T> matrix_to_quat;
   quat_euler_fn<T> quat_to_euler[12];

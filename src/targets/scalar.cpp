@@ -54,7 +54,7 @@ void store_quat(const reference::quat& q, T* const* out, std::size_t i) noexcept
 }
 
 template <class T, std::size_t S>
-void euler_to_quat_scalar(const T* const* in, T* const* out, std::size_t n) noexcept {
+void euler_to_quat_scalar(const T* const* in, T* const* out, std::size_t n, bool) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     store_quat<T>(reference::euler_to_quat(intrinsic_at<S>(), in[0][i], in[1][i], in[2][i]), out, i);
   }
