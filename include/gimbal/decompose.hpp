@@ -9,11 +9,14 @@
 //   and double.
 // - Method: Bernardes & Viollet, "Quaternion to Euler angles conversion: a direct, general and
 //   computationally efficient method", PLoS ONE 17(11): e0276302 (2022), which scipy >= 1.11
-//   uses: the quaternion's components along the sequence's axes give the middle angle as
-//   2 atan2(hypot(.), hypot(.)) and the half sum and half difference of the outer angles as two
-//   more atan2, with gimbal's own lane-independent SIMD atan2. No asin of a clamped matrix entry,
-//   so the rebuilt rotation stays within rounding at and near gimbal lock. Matrices go through
-//   matrix_to_quat first.
+//   uses: the quaternion's components along the sequence's axes form two pairs whose atan2 are the
+//   half sum and half difference of the outer angles; the middle angle, 2 atan2 of the pairs'
+//   lengths in the paper, is taken as one atan2 of their squared lengths S and D (for Tait-Bryan
+//   atan2(S - D, 2 sqrt(S D)) with S - D computed without cancellation, for proper Euler
+//   atan2(2 sqrt(S D), S - D): the same angle, one square root). gimbal's own lane-independent
+//   SIMD atan2. No asin of a clamped matrix entry, so the rebuilt rotation stays within rounding
+//   at and near gimbal lock. Matrices go through Shepperd's quaternion first (not normalised: the
+//   method is homogeneous).
 // - Gimbal lock: an element is "in lock" when its middle angle is within
 //   euler_options::lock_threshold of a singular value (+-pi/2 for Tait-Bryan, 0 or pi for proper
 //   Euler); there only the sum or the difference of the outer angles is determined, and

@@ -11,7 +11,9 @@
 // - Accuracy, against the exact product of the given (rounded) R and p: each output component within
 //   2e-7 * (|p| + |t|) (float) and 5e-16 * (|p| + |t|) (double) when R is a rotation (orthonormal
 //   rows); for other matrices, within 3 units of rounding of sum_c |R(row, c) p_c| + |t_row|.
-//   Measured by tests/test_points.cpp on every target against a double reference.
+//   Measured by tests/test_points.cpp on every target against a double reference. Near the end of
+//   T's range a component whose bound reaches past the largest finite T may come out as the
+//   infinity of its sign (coordinates near FLT_MAX: the rounding of an allowed value).
 // - A NaN or +-Inf in a point's coordinates (or in its own matrix or angles) makes that point's
 //   three outputs NaN, and no other point's. The shared R and t must be finite: a NaN or Inf entry
 //   throws std::invalid_argument.

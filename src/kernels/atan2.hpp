@@ -153,7 +153,7 @@ GIMBAL_KERNEL_INLINE batch<T, A> atan2(batch<T, A> y, batch<T, A> x) noexcept {
     constexpr bool x_nonnegative = Domain == atan2_domain::finite_x_nonnegative;
     constexpr bool y_nonnegative = Domain == atan2_domain::finite_y_nonnegative;
     // x's sign bit set ? if_set : if_clear.
-    auto by_x_sign = [x](B if_set, B if_clear) GIMBAL_LAMBDA_INLINE {
+    auto by_x_sign = [&](B if_set, B if_clear) GIMBAL_LAMBDA_INLINE {
       if constexpr (x_nonnegative) return if_clear;
       else return detail_atan2::where_negative<T, A>(x, if_set, if_clear);
     };

@@ -144,6 +144,13 @@ void expect_point(std::size_t i, const ld (&M)[9], const ld (&tv)[3], const T (&
     const T g = got[row];
     if (std::isfinite(g) && std::fabs(ld(g) - ref) <= tol) continue;
     if (!std::isfinite(g) && S >= ld(std::numeric_limits<T>::max())) continue;  // beyond T's range
+    // Within the bound of the largest finite T, a result may round past it: an infinity of the
+    // reference's sign is the rounding of a value the bound allows (regression
+    // points/rotate-euler-overflow-within-the-bound: sse2 float, p = (.., .., FLT_MAX), the matrix
+    // row's -0.99999997 computed a few 1e-8 larger in magnitude).
+    if (std::isinf(g) && std::signbit(g) == std::signbit(ref) &&
+        std::fabs(ref) + tol >= ld(std::numeric_limits<T>::max()))
+      continue;
     std::fprintf(stderr,
                  "%s %zu, component %d: p (%a, %a, %a), t_row %La, matrix row (%La, %La, %La): got %a, reference %La, "
                  "error %La > bound %La (%s)\n",

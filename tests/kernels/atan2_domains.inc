@@ -6,60 +6,60 @@
 // finite_x_nonnegative and finite_y_nonnegative gives the general path's bits for every input of
 // that domain. Inputs: every pair of a list of special magnitudes (zeros of both signs, the
 // smallest subnormal, subnormals, the smallest normal, values around 1, pi, huge and the largest
-// finite) with both signs, pairs of equal magnitude, and random pairs of every magnitude, in float
-// and double. Returns the number of pairs whose bits differ; `checked` gets the number compared.
+// finite) with both signs, then random bit patterns of every finite magnitude and sign, each also
+// paired with an equal magnitude; float and double. Returns the number of lanes whose bits differ;
+// `checked` gets the number compared.
+//
+// Compiled with target flags, so nothing here may instantiate a template that other translation
+// units also instantiate without them (std::vector, <random>, ...: the linker keeps one copy of
+// each, maybe this one, see tests/odr): only xsimd's and gimbal's per-architecture templates, and
+// local arrays and functions with internal linkage.
 #include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <random>
-#include <vector>
 
 #include "kernels/atan2.hpp"
 
 namespace gimbal::kernel_checks {
 namespace {
 
-template <class T>
-std::vector<T> special_values() {
-  using L = std::numeric_limits<T>;
-  std::vector<T> v = {T(0), L::denorm_min(), 3 * L::denorm_min(), L::min() / 3, L::min(), T(1e-30), T(1e-10),
-                      T(0.25), T(0.5), T(1) - L::epsilon() / 2, T(1), T(1) + L::epsilon(), T(2), T(3.14159265358979),
-                      T(1e10), T(1e30), L::max() / 2, L::max()};
-  const std::size_t n = v.size();
-  for (std::size_t i = 0; i < n; ++i) v.push_back(-v[i]);
-  return v;
+std::uint64_t next_random(std::uint64_t& state) noexcept {  // xorshift64*
+  state ^= state >> 12;
+  state ^= state << 25;
+  state ^= state >> 27;
+  return state * 0x2545F4914F6CDD1Dull;
 }
 
 template <class T, class A>
-std::size_t mismatches(std::size_t& checked) {
+std::size_t mismatches(std::size_t& checked) noexcept {
   using B = kernels::batch<T, A>;
   using kernels::atan2_domain;
-  constexpr std::size_t W = B::size;
-  std::vector<T> ys, xs;
-  const std::vector<T> special = special_values<T>();
-  for (T y : special)
-    for (T x : special) ys.push_back(y), xs.push_back(x);
-  std::mt19937_64 rng(42);
+  using L = std::numeric_limits<T>;
   using bits_t = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-  constexpr bits_t finite_mask = sizeof(T) == 4 ? 0x7f7fffffu : 0x7fefffffffffffffu;
-  for (int k = 0; k < 200000; ++k) {
-    // Random bit patterns with the exponent kept below infinity's: every magnitude and sign.
-    const T y = std::bit_cast<T>(static_cast<bits_t>(rng() & (finite_mask | (bits_t{1} << (8 * sizeof(T) - 1)))));
-    const T x = std::bit_cast<T>(static_cast<bits_t>(rng() & (finite_mask | (bits_t{1} << (8 * sizeof(T) - 1)))));
-    ys.push_back(y), xs.push_back(x);
-    ys.push_back(x < 0 ? -x : x), xs.push_back(x);  // equal magnitudes
-  }
-  while (ys.size() % W) ys.push_back(T(0)), xs.push_back(T(1));
+  constexpr std::size_t W = B::size;
+  constexpr int specials = 18;
+  const T magnitudes[specials] = {T(0),       L::denorm_min(), 3 * L::denorm_min(), L::min() / 3, L::min(), T(1e-30),
+                                  T(1e-10),   T(0.25),         T(0.5),              T(1) - L::epsilon() / 2, T(1),
+                                  T(1) + L::epsilon(), T(2),   T(3.14159265358979), T(1e10), T(1e30), L::max() / 2,
+                                  L::max()};
+  constexpr int signed_count = 2 * specials;
+  auto special = [&](int k) { return k < specials ? magnitudes[k] : -magnitudes[k - specials]; };
+  constexpr bits_t sign = bits_t{1} << (8 * sizeof(T) - 1);
+  constexpr bits_t largest = std::bit_cast<bits_t>(L::max());
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto random_finite = [&]() {
+    bits_t b = static_cast<bits_t>(next_random(state));
+    if ((b & ~sign) > largest) b = (b & sign) | (b & largest & ~(bits_t{1} << (8 * sizeof(T) - 2)));  // below infinity
+    return std::bit_cast<T>(b);
+  };
   std::size_t bad = 0;
-  alignas(64) T general[W], finite[W], x_nonneg[W], y_nonneg[W], lx[W], ly[W];
-  for (std::size_t i = 0; i < ys.size(); i += W) {
-    for (std::size_t k = 0; k < W; ++k) ly[k] = ys[i + k], lx[k] = xs[i + k];
+  alignas(64) T ly[W], lx[W], general[W], finite[W], gx[W], x_nonneg[W], gy[W], y_nonneg[W];
+  auto compare = [&]() {
     const B y = B::load_aligned(ly), x = B::load_aligned(lx);
     kernels::atan2<T, A>(y, x).store_aligned(general);
     kernels::atan2<T, A, atan2_domain::finite>(y, x).store_aligned(finite);
-    // The sign-restricted domains on |x| resp. |y| (their general-path bits computed on the same).
-    alignas(64) T gx[W], gy[W];
+    // The sign-restricted domains on |x| resp. |y| (+0 for -0), against the general path on the same.
     kernels::atan2<T, A>(y, xsimd::abs(x)).store_aligned(gx);
     kernels::atan2<T, A, atan2_domain::finite_x_nonnegative>(y, xsimd::abs(x)).store_aligned(x_nonneg);
     kernels::atan2<T, A>(xsimd::abs(y), x).store_aligned(gy);
@@ -70,6 +70,21 @@ std::size_t mismatches(std::size_t& checked) {
       bad += std::bit_cast<bits_t>(gy[k]) != std::bit_cast<bits_t>(y_nonneg[k]);
     }
     checked += 3 * W;
+  };
+  std::size_t lane = 0;
+  for (int i = 0; i < signed_count; ++i)
+    for (int j = 0; j < signed_count; ++j) {
+      ly[lane] = special(i), lx[lane] = special(j);
+      if (++lane == W) compare(), lane = 0;
+    }
+  for (int k = 0; k < 400000; ++k) {
+    const T x = random_finite();
+    ly[lane] = (k & 1) ? (x < 0 ? -x : x) : random_finite(), lx[lane] = x;  // odd k: |y| == |x|
+    if (++lane == W) compare(), lane = 0;
+  }
+  if (lane) {
+    for (; lane < W; ++lane) ly[lane] = T(0), lx[lane] = T(1);
+    compare();
   }
   return bad;
 }
