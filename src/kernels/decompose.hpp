@@ -70,12 +70,12 @@ struct angle_params {
 // intrinsic sequence Seq. The quaternion must be finite and canonical, of any length: every angle
 // comes from atan2 of two of its (combined) components and the lock test compares two squared
 // lengths, so its scale cancels.
-// The middle angle from one atan2 of the pairs' squared lengths S = |sum|^2, D = |diff|^2 (with
-// theta = atan2(sqrt S, sqrt D): proper Euler b = 2 atan2(sqrt D, sqrt S), Tait-Bryan
-// b = +-(2 theta - pi/2), and the double angle's sine and cosine are 2 sqrt(S D) and S - D over
-// S + D): proper Euler b = atan2(2 sqrt(S D), S - D), Tait-Bryan b = +-atan2(S - D, 2 sqrt(S D)),
-// where S - D = 4 (w r_e + p s) exactly, computed so without the cancellation of S - D. One
-// square root, and 2 sqrt(S D) is exactly 0 at lock.
+// The middle angle from one atan2 of the pairs' squared lengths S = |sum|^2, D = |diff|^2. With
+// theta = atan2(sqrt S, sqrt D), the paper's angles are b = 2 atan2(sqrt D, sqrt S) = pi - 2 theta
+// (proper Euler) and b = +-(2 theta - pi/2) (Tait-Bryan), and sin 2 theta = 2 sqrt(S D) / (S + D),
+// cos 2 theta = (D - S) / (S + D): so proper Euler b = atan2(2 sqrt(S D), S - D) and Tait-Bryan
+// b = +-atan2(S - D, 2 sqrt(S D)), where S - D = 4 (w r_e + p s) exactly, computed so without the
+// cancellation of S - D. One square root, and 2 sqrt(S D) is exactly 0 at lock.
 template <class T, class A, class Seq>
 GIMBAL_KERNEL_INLINE batch<T, A> angles_from_canonical(batch<T, A> x, batch<T, A> y, batch<T, A> z, batch<T, A> w,
                                                        const angle_params<T, A>& params, batch<T, A> (&out)[3]) noexcept {
@@ -142,23 +142,6 @@ GIMBAL_KERNEL_INLINE flags_batch<T, A> euler_from_quat(const batch<T, A> (&q)[4]
   return xsimd::select(valid, lock, B(T(2)));
 }
 
-// Angles and flags of the rotation matrix m (9 row-major entries) for intrinsic sequence Seq, in
-// one pass: Shepperd's vector is decomposed as it is (its length and sign cancel, see
-// angles_from_canonical), so matrix_to_euler saves matrix_to_quat's normalisation and the
-// quaternion checks.
-template <class T, class A, class Seq>
-GIMBAL_KERNEL_INLINE flags_batch<T, A> euler_from_matrix(const batch<T, A> (&m)[9], const angle_params<T, A>& params,
-                                                         batch<T, A> (&out)[3]) noexcept {
-  using B = batch<T, A>;
-  B v[4];
-  const auto valid = shepperd_vector<T, A>(m, params.tolerance, v);
-  canonical_sign<T, A>(v[0], v[1], v[2], v[3]);
-  const B lock = angles_from_canonical<T, A, Seq>(v[0], v[1], v[2], v[3], params, out);
-  const B nan(std::numeric_limits<T>::quiet_NaN());
-  for (auto& angle : out) angle = xsimd::select(valid, angle, nan);
-  return xsimd::select(valid, lock, B(T(2)));
-}
-
 // One chunk: in = {x, y, z, w}, out = {a, b, c} (the intrinsic sequence's order), lock may be null.
 template <class T, class A, class Seq>
 void quat_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::size_t n,
@@ -171,10 +154,11 @@ void quat_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::s
 }
 
 // One chunk: in = the 9 matrix planes, out = {a, b, c} (the intrinsic sequence's order), lock may
-// be null. In two passes over blocks that stay in L1: the matrices to Shepperd's vectors (canonical
-// sign) and a validity plane, then those to angles. The same arithmetic as euler_from_matrix in
-// one pass, but each pass keeps few enough values live to stay in registers (one pass spilled
-// and ran about 20% slower, measured with bench/ matrix_to_euler float in cache). Every lane goes
+// be null. Shepperd's vector is decomposed as it is (its length and sign cancel, see
+// angles_from_canonical): no normalisation, no quaternion checks. In two passes over blocks that
+// stay in L1: the matrices to Shepperd's vectors (canonical sign) and a validity plane, then those
+// to angles. One pass of the same arithmetic kept too many values live and spilled (17% slower,
+// measured on AVX-512 float in cache with a microbenchmark of the kernel alone). Every lane goes
 // through the same two steps whatever its block or position, so its bits depend on it alone.
 template <class T, class A, class Seq>
 void matrix_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::size_t n,

@@ -8,6 +8,7 @@
 // the sines' signs and the vector part's sign set by e, and its components scattered by P.
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
