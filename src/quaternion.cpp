@@ -21,10 +21,11 @@ void euler_to_quat(const convention& conv, std::span<const std::type_identity_t<
   const auto& table = detail::select_table(options.target).of<T>();
   if (conv.extrinsic()) std::swap(a, c);  // extrinsic "pqr" (a, b, c) is intrinsic "RQP" (c, b, a)
   const auto kernel = table.euler_to_quat[detail::sequence_index(conv.as_intrinsic())];
-  // The default never streams: measured on the Zen 5 machine (2026-12-18 19:10 UTC, N = 10^7 float,
-  // 15 interleaved repetitions of each variant, medians), non-temporal stores ran 0.81x as fast as
-  // normal ones on a quat_buffer's planes and 0.89x on four page-congruent std::vectors, on one
-  // thread and on two: the kernel is compute-bound, and normal stores keep up with it.
+  // The default never streams: measured on the Zen 5 machine (2026-12-18, N = 10^7 float, 15
+  // interleaved repetitions of each variant, medians), non-temporal stores ran 0.81x as fast as
+  // normal ones on a quat_buffer's planes and 0.89x on four page-congruent std::vectors at about
+  // 19:30 UTC, on one thread and on two; at 19:41, memory slower, 0.79-0.89x on one thread and
+  // 1.12-1.16x on two. The kernel is compute-bound and normal stores mostly keep up with it.
   // An explicit exec::streaming_min_bytes is honoured (all four planes with the same alignment
   // phase, as euler_to_matrix).
   const std::size_t out_bytes = 4 * a.size() * sizeof(T);
