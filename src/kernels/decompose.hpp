@@ -32,12 +32,10 @@ struct angle_constants;
 template <>
 struct angle_constants<float> {
   static constexpr float pi_hi = 3.14159274101257324f, pi_lo = -8.74227765734758577e-8f;
-  static constexpr float half_pi_hi = 1.57079637050628662f, half_pi_lo = -4.37113882867379289e-8f;
 };
 template <>
 struct angle_constants<double> {
   static constexpr double pi_hi = 3.14159265358979311600, pi_lo = 1.22464679914735317723e-16;
-  static constexpr double half_pi_hi = 1.57079632679489655800, half_pi_lo = 6.12323399573676588613e-17;
 };
 
 // x in [-2 pi, 2 pi] to [-pi, pi] (T's pi): one subtraction of 2 pi in two parts, with x's sign,
@@ -56,13 +54,13 @@ template <class T, class A>
 struct angle_params {
   batch<T, A> tan2_half_threshold;  // tan(threshold / 2)^2, rounded to T
   batch<T, A> tolerance;            // rotation_tolerance, rounded to T
-  batch<T, A> norm2_low, norm2_high;  // (1 -+ tolerance)^2, rounded to T: unit_norm's window
+  batch<T, A> norm2_low, norm2_high;  // unit_norm's window (quaternion.hpp)
   int policy;
   explicit angle_params(const decompose_params& p) noexcept
       : tan2_half_threshold(static_cast<T>(p.tan_half_threshold * p.tan_half_threshold)),
         tolerance(static_cast<T>(p.tolerance)),
-        norm2_low(static_cast<T>((1 - p.tolerance) * (1 - p.tolerance))),
-        norm2_high(static_cast<T>((1 + p.tolerance) * (1 + p.tolerance))),
+        norm2_low(unit_norm2_low<T>(p.tolerance)),
+        norm2_high(unit_norm2_high<T>(p.tolerance)),
         policy(p.policy) {}
 };
 

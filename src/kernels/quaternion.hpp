@@ -209,11 +209,20 @@ void euler_to_quat(const T* const* in, T* const* out, std::size_t n, bool stream
 
 // ---- Quaternion -> matrix ----
 
-// Lanes whose squared norm n lies where |sqrt(n) - 1| <= tolerance. n must be finite.
+// The window of squared norms n with |sqrt(n) - 1| <= tolerance, rounded to T.
+template <class T>
+constexpr T unit_norm2_low(double tolerance) noexcept {
+  return static_cast<T>((1 - tolerance) * (1 - tolerance));
+}
+template <class T>
+constexpr T unit_norm2_high(double tolerance) noexcept {
+  return static_cast<T>((1 + tolerance) * (1 + tolerance));
+}
+
+// Lanes whose squared norm n lies in that window. n must be finite.
 template <class T, class A>
 GIMBAL_KERNEL_INLINE auto unit_norm(batch<T, A> n, double tolerance) noexcept {
-  const T lo = static_cast<T>((1 - tolerance) * (1 - tolerance)), hi = static_cast<T>((1 + tolerance) * (1 + tolerance));
-  return (n >= batch<T, A>(lo)) && (n <= batch<T, A>(hi));
+  return (n >= batch<T, A>(unit_norm2_low<T>(tolerance))) && (n <= batch<T, A>(unit_norm2_high<T>(tolerance)));
 }
 
 // One chunk: in = {x, y, z, w}, out = the 9 row-major planes of R(q / |q|), NaN for quaternions that
