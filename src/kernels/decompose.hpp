@@ -158,11 +158,18 @@ void quat_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::s
 // to angles. One pass of the same arithmetic kept too many values live and spilled (17% slower,
 // measured on AVX-512 float in cache with a microbenchmark of the kernel alone). Every lane goes
 // through the same two steps whatever its block or position, so its bits depend on it alone.
+// Blocks of 8 batches (128 elements in AVX-512 float, 512 bytes per plane): from memory the first
+// pass reads the nine planes in short bursts between the second pass's arithmetic, which the
+// hardware prefetchers keep up with. Measured 2026-12-20 on AVX-512 float, N = 10^7, the kernel
+// alone with 15 interleaved repetitions of each block size: 8 batches ran 1.39x as fast as 32 on
+// one core (513 against 370 M/s) and 1.42x on two (1006 against 710); in cache (N = 32768) 5%
+// slower (558 against 585). 4 and 16 batches were between; AVX2 (compute-bound) did not care.
+// Non-temporal stores of the angles were 10% slower at 10^7 with 8-batch blocks, the same hour.
 template <class T, class A, class Seq>
 void matrix_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::size_t n,
                      const decompose_params& params) noexcept {
   using B = batch<T, A>;
-  constexpr std::size_t block = 32 * B::size;
+  constexpr std::size_t block = 8 * B::size;
   const angle_params<T, A> resolved(params);
   alignas(64) T vectors[5][block];
   T* const stage[5] = {vectors[0], vectors[1], vectors[2], vectors[3], vectors[4]};
