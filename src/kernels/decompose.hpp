@@ -163,8 +163,10 @@ void quat_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::s
 // hardware prefetchers keep up with. Measured 2026-12-20 on AVX-512 float, N = 10^7, the kernel
 // alone with 15 interleaved repetitions of each block size: 8 batches ran 1.39x as fast as 32 on
 // one core (513 against 370 M/s) and 1.42x on two (1006 against 710); in cache (N = 32768) 5%
-// slower (558 against 585). 4 and 16 batches were between; AVX2 (compute-bound) did not care.
-// Non-temporal stores of the angles were 10% slower at 10^7 with 8-batch blocks, the same hour.
+// slower (558 against 585). 4 and 16 batches were between; AVX2 (compute-bound) did not care;
+// AVX-512 double: 1.22x on one core, 1.21x on two at 10^7, 3% slower in cache. Software prefetch
+// of the next blocks (1, 2 or 4 ahead) was 20-35% slower, and non-temporal stores of the angles
+// 10% slower at 10^7, the same hour.
 template <class T, class A, class Seq>
 void matrix_to_euler(const T* const* in, T* const* out, std::uint8_t* lock, std::size_t n,
                      const decompose_params& params) noexcept {
