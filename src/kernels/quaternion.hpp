@@ -102,19 +102,29 @@ GIMBAL_KERNEL_INLINE auto bounded(batch<T, A> x) noexcept {
 }
 
 // q or -q: w >= 0, and where w == 0 the first non-zero of x, y, z positive; w == 0 becomes +0.
-// Sign bits and == only, so NaN raises nothing.
+// Sign bits and == only, so NaN raises nothing. NegateVector: of (-x, -y, -z, w), the same bits as
+// negating x, y, z first (the odd sequences' vector part, quat_from_half_angles), folded into the
+// flip.
 // Where no lane has w == 0 (the rule), w alone decides: the same bits without the three compares
-// and selects, which cost a fifth of euler_to_quat (measured on AVX-512 float in cache).
-template <class T, class A>
+// and selects, which cost a fifth of euler_to_quat (measured on AVX-512 float in cache), and w's
+// new value is |w| (w ^ its own sign bit).
+template <class T, class A, bool NegateVector = false>
 GIMBAL_KERNEL_INLINE void canonical_sign(batch<T, A>& x, batch<T, A>& y, batch<T, A>& z, batch<T, A>& w) noexcept {
   using B = batch<T, A>;
   const B zero(T(0)), sign_bit(T(-0.0));
-  B decides = w;
-  if (xsimd::any(w == zero)) [[unlikely]] {
-    decides = xsimd::select(y == zero, z, y);
-    decides = xsimd::select(x == zero, decides, x);
-    decides = xsimd::select(w == zero, decides, w);
+  if (!xsimd::any(w == zero)) [[likely]] {
+    // The vector part's flip: w's sign bit, inverted for NegateVector.
+    const B flip = NegateVector ? (w & sign_bit) ^ sign_bit : w & sign_bit;
+    x = x ^ flip;
+    y = y ^ flip;
+    z = z ^ flip;
+    w = xsimd::abs(w);
+    return;
   }
+  if constexpr (NegateVector) x = negate<T, A>(x), y = negate<T, A>(y), z = negate<T, A>(z);
+  B decides = xsimd::select(y == zero, z, y);
+  decides = xsimd::select(x == zero, decides, x);
+  decides = xsimd::select(w == zero, decides, w);
   const B flip = decides & sign_bit;
   x = x ^ flip;
   y = y ^ flip;
@@ -146,29 +156,56 @@ GIMBAL_KERNEL_INLINE void quat_from_half_angles(batch<T, A> sa, batch<T, A> ca, 
     y = sb * fmadd(sa, sc, ca_cc);
     z = sb * fnmadd(ca, sc, sa_cc);
   }
-  if constexpr (Seq::odd) {  // e = -1: the vector part changes sign
-    x = negate<T, A>(x), y = negate<T, A>(y), z = negate<T, A>(z);
-  }
   q[Seq::axis_of[0]] = x;
   q[Seq::axis_of[1]] = y;
   q[Seq::axis_of[2]] = z;
   q[3] = w;
   // After the scatter: "the first non-zero of x, y, z" is about the world's axes, not the
-  // sequence's (fuzz regression rotations/euler-to-quat-w0-canonical-sign).
-  canonical_sign<T, A>(q[0], q[1], q[2], q[3]);
+  // sequence's (fuzz regression rotations/euler-to-quat-w0-canonical-sign). Odd sequences (e = -1):
+  // the vector part changes sign, in the same flip.
+  canonical_sign<T, A, Seq::odd>(q[0], q[1], q[2], q[3]);
 }
 
-// The quaternion of R_i(a) R_j(b) R_k(c), any angles.
+// A batch with a half angle outside sincos's fast range (huge, infinite or NaN): the full sincos
+// (the same reduction inside the range, so a lane's bits do not depend on its neighbours), and a
+// NaN sine (a NaN or infinite angle) makes that quaternion the default quiet NaN as a whole: the
+// sign and payload of a NaN that the arithmetic propagates depend on the compiler's operand order,
+// which differs between copies of the inlined code (measured: the streamed head and the main loop
+// gave NaNs of different signs). Out of line: it is rare.
+template <class T, class A, class Seq>
+[[gnu::noinline]] void quat_from_euler_slow(batch<T, A> ha, batch<T, A> hb, batch<T, A> hc, batch<T, A> (&q)[4]) noexcept {
+  using B = batch<T, A>;
+  B sa, ca, sb, cb, sc, cc;
+  sincos<T, A>(ha, sa, ca);
+  sincos<T, A>(hb, sb, cb);
+  sincos<T, A>(hc, sc, cc);
+  if constexpr (Seq::odd) sa = negate<T, A>(sa), sb = negate<T, A>(sb), sc = negate<T, A>(sc);
+  quat_from_half_angles<T, A, Seq>(sa, ca, sb, cb, sc, cc, q);
+  const auto bad = is_nan<T, A>(sa + sb + sc);
+  const B nan(std::numeric_limits<T>::quiet_NaN());
+  for (auto& e : q) e = xsimd::select(bad, nan, e);
+}
+
+// The quaternion of R_i(a) R_j(b) R_k(c), any angles: checked, a batch with a half angle outside
+// the fast range goes to quat_from_euler_slow.
 template <class T, class A, class Seq>
 GIMBAL_KERNEL_INLINE void quat_from_euler(batch<T, A> a, batch<T, A> b, batch<T, A> c, batch<T, A> (&q)[4]) noexcept {
   using B = batch<T, A>;
   const B half(T(0.5));
-  B sa, ca, sb, cb, sc, cc;  // of the half angles
-  sincos<T, A>(a * half, sa, ca);
-  sincos<T, A>(b * half, sb, cb);
-  sincos<T, A>(c * half, sc, cc);
-  if constexpr (Seq::odd) sa = negate<T, A>(sa), sb = negate<T, A>(sb), sc = negate<T, A>(sc);
-  quat_from_half_angles<T, A, Seq>(sa, ca, sb, cb, sc, cc, q);
+  const B ha = a * half, hb = b * half, hc = c * half;
+  if (!xsimd::all(in_fast_range<T, A>(ha) && in_fast_range<T, A>(hb) && in_fast_range<T, A>(hc))) [[unlikely]] {
+    quat_from_euler_slow<T, A, Seq>(ha, hb, hc, q);
+    return;
+  }
+  // Odd sequences negate the sines, in the reduction's quadrant (the same bits as negating them).
+  constexpr bool odd = Seq::odd;
+  B r[3], s[3], co[3];
+  batch<int_for<T>, A> quadrant[3];
+  reduce_fast<T, A, odd>(ha, r[0], quadrant[0]);
+  reduce_fast<T, A, odd>(hb, r[1], quadrant[1]);
+  reduce_fast<T, A, odd>(hc, r[2], quadrant[2]);
+  for (int k = 0; k < 3; ++k) sincos_from_reduced<T, A, odd>(r[k], quadrant[k], s[k], co[k]);
+  quat_from_half_angles<T, A, Seq>(s[0], co[0], s[1], co[1], s[2], co[2], q);
 }
 
 // The same batch unchecked (AVX-512), as compose_matrix_flagged: quat_from_euler's bits where every
