@@ -378,8 +378,10 @@ class FrameMap(FramesCase):
             self.assertEqual(self.ok(["frame-map", "--from", a, "--to", b]), identity, (a, b))
 
     def test_every_pair(self):
-        for a in NAMES:
-            for b in NAMES:
+        # Each unordered pair once, both ways (a pair with itself included): every ordered pair,
+        # 90 runs of the tool instead of 162 (each costs ten times more in the sanitizer stages).
+        for i, a in enumerate(NAMES):
+            for b in NAMES[i:]:
                 s = preset_map(a, b)
                 self.assertEqual(self.ok(["frame-map", "--from", a, "--to", b]), self.rows(s), (a, b))
                 # The inverse is the transpose.
