@@ -280,6 +280,13 @@ TEST_P(Quaternion, NonFiniteAngleMakesOnlyItsQuaternionNaN) {
           euler_to_quat<T>(yaw_pitch_roll, t.a, t.b, t.c, q.planes(), serial());
           for (std::size_t i = 0; i < n; ++i)
             for (int k = 0; k < 4; ++k) ASSERT_EQ(std::isnan(q[k][i]), i == at) << "i=" << i << " k=" << k;
+          // On the SIMD targets the bad lane is the default quiet NaN in all four components, its
+          // bits the same wherever the lane sits in its batch (the sign of a propagated NaN would
+          // depend on which inlined copy of the kernel computed it).
+          if (target() != simd_target::scalar) {
+            for (int k = 0; k < 4; ++k)
+              ASSERT_EQ(test::bits(q[k][at]), test::bits(std::numeric_limits<T>::quiet_NaN())) << "at=" << at << " k=" << k;
+          }
         }
   });
 }

@@ -186,6 +186,24 @@ template <class T, class A, class Seq>
   for (auto& e : q) e = xsimd::select(bad, nan, e);
 }
 
+// The fast path's reduction, sines and cosines, and product from the half angles and
+// shift_fast<Seq::odd> of each (as compose_matrix_fast). Odd sequences negate the sines; the
+// reduction folds that into the quadrant for free (the same bits as negating them: the polynomial
+// is the same, only its sign differs).
+template <class T, class A, class Seq>
+GIMBAL_KERNEL_INLINE void quat_from_euler_fast(batch<T, A> ha, batch<T, A> hb, batch<T, A> hc, batch<T, A> ta,
+                                               batch<T, A> tb, batch<T, A> tc, batch<T, A> (&q)[4]) noexcept {
+  using B = batch<T, A>;
+  constexpr bool odd = Seq::odd;
+  B r[3], s[3], co[3];
+  batch<int_for<T>, A> quadrant[3];
+  reduce_shifted<T, A, odd>(ha, ta, r[0], quadrant[0]);
+  reduce_shifted<T, A, odd>(hb, tb, r[1], quadrant[1]);
+  reduce_shifted<T, A, odd>(hc, tc, r[2], quadrant[2]);
+  for (int k = 0; k < 3; ++k) sincos_from_reduced<T, A, odd>(r[k], quadrant[k], s[k], co[k]);
+  quat_from_half_angles<T, A, Seq>(s[0], co[0], s[1], co[1], s[2], co[2], q);
+}
+
 // The quaternion of R_i(a) R_j(b) R_k(c), any angles: checked, a batch with a half angle outside
 // the fast range goes to quat_from_euler_slow.
 template <class T, class A, class Seq>
@@ -197,15 +215,9 @@ GIMBAL_KERNEL_INLINE void quat_from_euler(batch<T, A> a, batch<T, A> b, batch<T,
     quat_from_euler_slow<T, A, Seq>(ha, hb, hc, q);
     return;
   }
-  // Odd sequences negate the sines, in the reduction's quadrant (the same bits as negating them).
   constexpr bool odd = Seq::odd;
-  B r[3], s[3], co[3];
-  batch<int_for<T>, A> quadrant[3];
-  reduce_fast<T, A, odd>(ha, r[0], quadrant[0]);
-  reduce_fast<T, A, odd>(hb, r[1], quadrant[1]);
-  reduce_fast<T, A, odd>(hc, r[2], quadrant[2]);
-  for (int k = 0; k < 3; ++k) sincos_from_reduced<T, A, odd>(r[k], quadrant[k], s[k], co[k]);
-  quat_from_half_angles<T, A, Seq>(s[0], co[0], s[1], co[1], s[2], co[2], q);
+  quat_from_euler_fast<T, A, Seq>(ha, hb, hc, shift_fast<T, A, odd>(ha), shift_fast<T, A, odd>(hb),
+                                  shift_fast<T, A, odd>(hc), q);
 }
 
 // The same batch unchecked (AVX-512), as compose_matrix_flagged: quat_from_euler's bits where every
@@ -218,18 +230,10 @@ GIMBAL_KERNEL_INLINE void quat_from_euler_flagged(batch<T, A> a, batch<T, A> b, 
   const B half(T(0.5));
   const B ha = clamp_to_fast_range<T, A>(a * half), hb = clamp_to_fast_range<T, A>(b * half),
           hc = clamp_to_fast_range<T, A>(c * half);
-  // Odd sequences negate the sines; the reduction folds that into the quadrant for free (the same
-  // bits as negating them: the polynomial is the same, only its sign differs).
   constexpr bool odd = Seq::odd;
   const B ta = shift_fast<T, A, odd>(ha), tb = shift_fast<T, A, odd>(hb), tc = shift_fast<T, A, odd>(hc);
   flag_outside_window<T, A>(flags, ta, tb, tc);
-  B r[3], s[3], co[3];
-  batch<int_for<T>, A> quadrant[3];
-  reduce_shifted<T, A, odd>(ha, ta, r[0], quadrant[0]);
-  reduce_shifted<T, A, odd>(hb, tb, r[1], quadrant[1]);
-  reduce_shifted<T, A, odd>(hc, tc, r[2], quadrant[2]);
-  for (int k = 0; k < 3; ++k) sincos_from_reduced<T, A, odd>(r[k], quadrant[k], s[k], co[k]);
-  quat_from_half_angles<T, A, Seq>(s[0], co[0], s[1], co[1], s[2], co[2], q);
+  quat_from_euler_fast<T, A, Seq>(ha, hb, hc, ta, tb, tc, q);
 }
 
 // One chunk: in = {a, b, c}, out = {x, y, z, w}; `stream` as for_each_angle_batch.
