@@ -96,6 +96,36 @@ class Report(unittest.TestCase):
             self.assertIn(f"| {label} |", machine)
         self.assertIn("after", machine)  # the load average after the run (tools/bench-report --set-context)
 
+    def test_busy_warning_from_the_measured_cpu_use(self):
+        # tools/bench-report measures the other processes' share of the CPUs' time during the run: that
+        # decides, not the load average after the run, which counts the run's own threads.
+        data = load_data()
+        data["context"].update({"load_avg": [0.1, 0.2, 0.3], "gimbal_load_after": "1.90 1.20 0.80",
+                                "gimbal_others_cpu": "0.012", "gimbal_steal": "0.0000"})
+        a = report.Analysis(*benchdata.parse(data))
+        self.assertFalse([w for w in report.busy_warnings(a) if "busy" in w])
+        machine = "\n".join(report.machine_block(a, "test"))
+        self.assertIn("| other CPU use | 1.2% of the CPUs' time by other processes during the run, 0.0% taken by "
+                      "the hypervisor (steal)", machine)
+        self.assertIn("after 1.90 1.20 0.80 (this run's own threads included)", machine)
+        data["context"].update({"gimbal_others_cpu": "0.25", "gimbal_steal": "0.15"})
+        busy = [w for w in report.busy_warnings(report.Analysis(*benchdata.parse(data))) if "busy" in w]
+        self.assertEqual(len(busy), 1)
+        self.assertIn("busy during the run (other processes 25.0% and the hypervisor (steal) 15.0% of the CPUs' time)",
+                      busy[0])
+        data["context"].update({"gimbal_others_cpu": "0.05", "gimbal_steal": "0.12"})
+        busy = [w for w in report.busy_warnings(report.Analysis(*benchdata.parse(data))) if "busy" in w]
+        self.assertEqual(len(busy), 1)
+        self.assertIn("(the hypervisor (steal) 12.0% of the CPUs' time)", busy[0])
+
+    def test_busy_warning_without_a_measurement_reads_the_load_before_the_run(self):
+        data = load_data()  # recorded before the run measured other processes: load 5.8 before and after
+        a = report.Analysis(*benchdata.parse(data))
+        self.assertTrue([w for w in report.busy_warnings(a) if "looked busy (load average 5.81 before the run" in w])
+        self.assertIn("| other CPU use | not measured |", "\n".join(report.machine_block(a, "test")))
+        data["context"]["load_avg"] = [0.1, 0.2, 0.3]  # the load after the run (5.83) alone is no evidence
+        self.assertFalse([w for w in report.busy_warnings(report.Analysis(*benchdata.parse(data))) if "busy" in w])
+
     def test_rows_carry_intervals_and_user_facing_names(self):
         self.assertNotRegex(self.md, r"issue \d")
         summary = table_rows(self.md, "## Summary")

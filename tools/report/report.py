@@ -189,7 +189,8 @@ def machine_block(a, command):
         ("memory ceilings", ceiling_summary(a)),
         ("governor", c.get("gimbal_governor", "?")),
         ("load average", f"before the run {', '.join(f'{x:.2f}' for x in load) or '?'}"
-                         + (f"; after {load_after}" if load_after else "")),
+                         + (f"; after {load_after} (this run's own threads included)" if load_after else "")),
+        ("other CPU use", other_cpu_use(c)),
         ("compiler, flags", f"{c.get('gimbal_compiler', '?')}; library `{c.get('gimbal_build_flags', '?')}` "
                             "(+ per-target -m flags, no -ffast-math); peers "
                             f"`{c.get('gimbal_bench_peer_flags', '?')}` ({c.get('gimbal_bench_peers', '?')})"),
@@ -206,18 +207,52 @@ def machine_block(a, command):
     return out
 
 
+# Shares of the CPUs' time during the run taken by other processes and by the hypervisor (steal), as
+# tools/bench-report measures them from /proc/stat (None where the run did not record them).
+def cpu_shares(context):
+    def share(key):
+        try:
+            return float(context[key])
+        except (KeyError, TypeError, ValueError):
+            return None
+    return share("gimbal_others_cpu"), share("gimbal_steal")
+
+
+def other_cpu_use(context):
+    others, steal = cpu_shares(context)
+    if others is None:
+        return "not measured"
+    text = f"{others:.1%} of the CPUs' time by other processes during the run"
+    if steal is not None:
+        text += f", {steal:.1%} taken by the hypervisor (steal)"
+    return text + " (/proc/stat around the run, less the benchmark's own CPU time)"
+
+
+# Other processes (or other virtual machines) sharing the cores during the run: measured where the
+# run recorded it (more than 10% of the CPUs' time), else guessed from the load average before the
+# run. The load average after the run is no evidence: it counts the run's own threads, above 1 on
+# 2 cores after every run.
+busy_share = 0.10
+
+
 def busy_warnings(a):
     out = []
     cores = a.all_cores or 1
-    loads = list(a.context.get("load_avg") or [])[:1]
-    try:
-        loads += [float(x) for x in str(a.context.get("gimbal_load_after", "")).replace(",", " ").split()[:1]]
-    except ValueError:
-        pass
-    if any(x > 0.3 * cores for x in loads):
-        out.append(f"the machine looked busy (load average {', '.join(f'{x:.2f}' for x in loads)} on {cores} cores): "
-                   "other processes shared the cores and memory, so absolute rates are low and noisy; "
-                   "ratios within this run are still comparable")
+    others, steal = cpu_shares(a.context)
+    if others is not None:
+        taken = [f"other processes {others:.1%}"] if others > busy_share else []
+        if steal is not None and steal > busy_share:
+            taken.append(f"the hypervisor (steal) {steal:.1%}")
+        if taken:
+            out.append(f"the machine was busy during the run ({' and '.join(taken)} of the CPUs' time): "
+                       "they shared the cores and memory, so absolute rates are low and noisy; "
+                       "ratios within this run are still comparable")
+    else:
+        before = list(a.context.get("load_avg") or [])[:1]
+        if any(x > 0.3 * cores for x in before):
+            out.append(f"the machine looked busy (load average {before[0]:.2f} before the run on {cores} cores; "
+                       "the run did not measure other processes' CPU use): they shared the cores and memory, so "
+                       "absolute rates are low and noisy; ratios within this run are still comparable")
     noisy = sorted((r for r in a.rows + a.ceilings if r.cv is not None and r.cv > 0.05), key=lambda r: -r.cv)
     if noisy:
         worst = ", ".join(f"`{r.name}` {fmt_cv(r.cv)}" for r in noisy[:3])
