@@ -122,7 +122,7 @@ class Report(unittest.TestCase):
         data = load_data()  # recorded before the run measured other processes: load 5.8 before and after
         a = report.Analysis(*benchdata.parse(data))
         self.assertTrue([w for w in report.busy_warnings(a) if "looked busy (load average 5.81 before the run" in w])
-        self.assertIn("| other CPU use | not measured |", "\n".join(report.machine_block(a, "test")))
+        self.assertIn("| other CPU use | not measured (", "\n".join(report.machine_block(a, "test")))
         data["context"]["load_avg"] = [0.1, 0.2, 0.3]  # the load after the run (5.83) alone is no evidence
         self.assertFalse([w for w in report.busy_warnings(report.Analysis(*benchdata.parse(data))) if "busy" in w])
 

@@ -221,7 +221,7 @@ def cpu_shares(context):
 def other_cpu_use(context):
     others, steal = cpu_shares(context)
     if others is None:
-        return "not measured"
+        return "not measured (tools/bench-report measures it on runs of 5 s or more)"
     text = f"{others:.1%} of the CPUs' time by other processes during the run"
     if steal is not None:
         text += f", {steal:.1%} taken by the hypervisor (steal)"
