@@ -58,6 +58,7 @@ struct progress_state {
 };
 progress_state progress;
 std::size_t next_benchmark_id = 0;
+const std::chrono::steady_clock::time_point program_start = std::chrono::steady_clock::now();
 
 std::string duration_text(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
@@ -211,6 +212,10 @@ benchmark::internal::Benchmark* add(std::string_view family, std::string_view ty
   auto* b = benchmark::RegisterBenchmark(full.c_str(), [id, full, body = std::move(body)](benchmark::State& s) {
     progress_step(id, s.max_iterations, full);
     body(s);
+    // When this repetition ended, in seconds since the program started: the report divides each
+    // repetition by the other row's nearest in time (tools/report/benchdata.py, time_paired_ratios),
+    // so that a machine changing speed during the run does not mix its states into one ratio.
+    s.counters["gimbal_t"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - program_start).count();
   });
   // One thread: the calling thread's CPU time, which other processes on a shared machine do not
   // inflate. More: wall-clock time, since the work runs on TBB workers.

@@ -192,6 +192,41 @@ class Report(unittest.TestCase):
         self.assertEqual(value > 1, "⚠" in [line for line in table_rows(self.md, "## Summary")
                                              if "| avx512 |" in line and "| 10^7 |" in line and "| 2 |" in line][0])
 
+    def test_ratios_pair_repetitions_in_time(self):
+        # The machine flips between a fast and a slow state that every row feels (measured here: the
+        # kernel at 1.65 or 1.29 G/s, the naive loop at 39.7 or 30.5 M/s, in one run). With the times
+        # gimbal_bench records, each repetition is divided by the other row's nearest in time: like
+        # by like, 41.6-42.3. The ratio of the medians mixes the states: 1.29 G / 39.7 M = 32.5.
+        data = load_data()
+        states = {"matrix/float/avx512/threads:1/N:32768": [(1.65e9, 1.0), (1.29e9, 10.0), (1.29e9, 11.0)],
+                  "matrix/float/naive/threads:1/N:32768": [(39.7e6, 1.5), (39.7e6, 2.0), (30.5e6, 10.5)]}
+        seen = {name: 0 for name in states}
+        for b in data["benchmarks"]:
+            if b["run_type"] == "iteration" and b["name"] in states:
+                b["items_per_second"], b["gimbal_t"] = states[b["name"]][seen[b["name"]]]
+                seen[b["name"]] += 1
+        self.assertEqual(set(seen.values()), {3})
+        a = report.Analysis(*benchdata.parse(data))
+        kernel = a.by_group[("matrix", "float", 1, 32768)]["avx512"]
+        value, (lo, hi) = a.versus(kernel, "naive")
+        self.assertAlmostEqual(value, (1.65e9 / 39.7e6 + 1.29e9 / 30.5e6) / 2, places=6)
+        self.assertTrue(41.5 < lo <= value <= hi < 42.4, (value, lo, hi))
+        unpaired, _ = benchdata.ratio_interval(kernel.samples, a.by_group[("matrix", "float", 1, 32768)]["naive"].samples)
+        self.assertAlmostEqual(unpaired, 1.29e9 / 39.7e6, places=6)
+        with tempfile.TemporaryDirectory() as tmp:
+            _, md, _ = run_report(tmp, data)
+        goal = [r for r in table_rows(md, "## Goals") if r.startswith("| euler_to_matrix in cache")][0]
+        self.assertIn("| 41.9 (", goal)
+        self.assertTrue(goal.endswith("| pass |"), goal)
+        # A row without times (older files, or a repetition without gimbal_t) keeps the ratio of medians.
+        for b in data["benchmarks"]:
+            if b["name"] == "matrix/float/naive/threads:1/N:32768" and b["run_type"] == "iteration":
+                del b["gimbal_t"]
+                break
+        a = report.Analysis(*benchdata.parse(data))
+        value, _ = a.versus(a.by_group[("matrix", "float", 1, 32768)]["avx512"], "naive")
+        self.assertAlmostEqual(value, unpaired, places=6)
+
     def test_a_new_family_gets_its_goal_without_code_changes(self):
         # A matrix_to_euler row (48 B per orientation, the other engineer's family) appears: its goal is
         # computed against the ceilings (its own shape is not in this run, so the copy stands in).

@@ -74,6 +74,7 @@ class Row:
     n: int
     name: str = ""
     samples: list = field(default_factory=list)  # items/s of each repetition
+    times: list = field(default_factory=list)  # when each repetition ended (s, gimbal_t), None if not recorded
     bytes_per_item: float | None = None
     read_bytes: float | None = None  # per item, when the benchmark says
     write_bytes: float | None = None
@@ -174,9 +175,11 @@ def parse(data):
                 medians[key] = b["items_per_second"]
         elif b.get("items_per_second") is not None:
             row.samples.append(b["items_per_second"])
+            row.times.append(b.get("gimbal_t"))
     for key, value in medians.items():
         if not rows[key].samples:
             rows[key].samples = [value]
+            rows[key].times = [None]
     return data.get("context", {}), list(rows.values())
 
 
@@ -228,6 +231,40 @@ def ratio_interval(num, den, seed=""):
         b = b[1:] + b[:1]  # the same samples twice: keep the two resamplings independent
     values = sorted(x / y for x, y in zip(a, b) if y)
     return mn / md, (percentile(values, 0.025), percentile(values, 0.975))
+
+
+def time_paired_ratios(num, num_times, den, den_times):
+    """Ratios num[i] / den[j] of the repetitions nearest in time: each repetition of either row is
+    paired with the other row's nearest (by the end times gimbal_bench records), each pair once. A
+    machine whose speed changes during the run (this VM flips between states that last seconds to
+    minutes, and every row feels them alike) then divides like by like, which the ratio of the two
+    medians does not: its numerator and denominator may come from different states. None unless
+    both rows have a time for every repetition."""
+    if len(num_times) != len(num) or len(den_times) != len(den) or not num or not den:
+        return None
+    if any(t is None for t in num_times) or any(t is None for t in den_times):
+        return None
+    pairs = set()
+    for i, t in enumerate(num_times):
+        pairs.add((i, min(range(len(den)), key=lambda j: (abs(den_times[j] - t), j))))
+    for j, t in enumerate(den_times):
+        pairs.add((min(range(len(num)), key=lambda i: (abs(num_times[i] - t), i)), j))
+    return [num[i] / den[j] for i, j in sorted(pairs) if den[j]]
+
+
+def row_ratio(num_row, den_row, num_scale=1.0):
+    """(ratio, 95% interval) of two rows of one run: the median of the time-paired ratios with a
+    bootstrap interval over the pairs where both rows recorded their repetitions' times (and have
+    at least 2), else ratio_interval's ratio of medians. num_scale multiplies the numerator's samples
+    (items/s to bytes/s)."""
+    num = [x * num_scale for x in num_row.samples]
+    ratios = None
+    if len(num) >= 2 and len(den_row.samples) >= 2:
+        ratios = time_paired_ratios(num, num_row.times, den_row.samples, den_row.times)
+    if not ratios:
+        return ratio_interval(num, den_row.samples)
+    values = sorted(_resampled_medians(ratios))
+    return median(ratios), (percentile(values, 0.025), percentile(values, 0.975))
 
 
 def mann_whitney_p(a, b):

@@ -159,7 +159,7 @@ class Analysis:
         key = (row.key, ceiling.key)
         if key not in self._fraction_cache:
             # bytes/s = items/s * bytes_per_item for the kernel; ceilings count bytes as items.
-            value, interval = bd.ratio_interval([x * row.bytes_per_item for x in row.samples], ceiling.samples)
+            value, interval = bd.row_ratio(row, ceiling, row.bytes_per_item)
             self._fraction_cache[key] = (value, interval)
             if value is not None and value > 1:
                 self.ceiling_errors.append((row, value, ceiling))
@@ -170,7 +170,7 @@ class Analysis:
         other = self.by_group.get(row.group, {}).get(impl)
         if other is None or other is row or not other.samples or not row.samples:
             return None, None
-        return bd.ratio_interval(row.samples, other.samples)
+        return bd.row_ratio(row, other)
 
 
 # ---- sections ------------------------------------------------------------------------------------
@@ -400,14 +400,14 @@ def streaming_section(a):
         if nostream is None or not r.samples or not nostream.samples:
             continue
         found = True
-        value, interval = bd.ratio_interval(r.samples, nostream.samples)
+        value, interval = bd.row_ratio(r, nostream)
         if value is not None and interval and interval[0] > 1 and value > 1 + NOISE:
             winner, best = "stream", r
         elif value is not None and interval and interval[1] < 1 and value < 1 - NOISE:
             winner, best = "no stream", nostream
         else:
             winner, best = "tie (within noise)", r if (value or 0) >= 1 else nostream
-        d = with_interval(*bd.ratio_interval(default.samples, best.samples)) if default and default.samples else "–"
+        d = with_interval(*bd.row_ratio(default, best)) if default and default.samples else "–"
         out.append(f"| {r.family}/{r.type} `{base}` | {r.threads} | {n_label(r.n)} | {si(r.items_per_second, '/s')} | "
                    f"{si(nostream.items_per_second, '/s')} | {with_interval(value, interval)} | {winner} | {d} |")
     if not found:
@@ -429,7 +429,7 @@ def scaling_section(a):
                 continue
             found = True
             out.append(f"| {family}/{type_} | {n_label(n)} | {si(one.items_per_second, '/s')} | "
-                       f"{si(all_.items_per_second, '/s')} | {with_interval(*bd.ratio_interval(all_.samples, one.samples))} |")
+                       f"{si(all_.items_per_second, '/s')} | {with_interval(*bd.row_ratio(all_, one))} |")
     if not found:
         return []
     out.append("")
