@@ -363,7 +363,10 @@ def families(a):
 def summary_section(a):
     out = [f"## Summary: `{a.active}` (the default) per kernel\n",
            "Ratios are items/s of the row over items/s of the column's benchmark in the same run, size and thread "
-           "count, with a 95% bootstrap interval over the repetitions. ÷ ceiling: bytes/s over the best memory ceiling "
+           "count: where the run recorded when each repetition ended, the median of each repetition over the other "
+           "row's nearest in time (so that a change of the machine's speed during the run divides like by like), "
+           "else the ratio of the medians; with a 95% bootstrap interval over the repetitions. ÷ ceiling: bytes/s "
+           "over the best memory ceiling "
            f"of the kernel's shape, for calls of at least {si(a.min_bytes, 'B')} (in cache it does not apply); "
            "⚠ marks a value above 1 (a ceiling error).\n"]
     any_row = False
