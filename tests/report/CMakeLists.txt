@@ -1,7 +1,7 @@
 # The benchmark report's writer and comparison (tools/report/) on a recorded run
 # (tests/report/test_report.py, data/bench_small.json). The plots need Debian's python3-matplotlib,
 # run with /usr/bin/python3 as tools/bench-report does; without it these tests are skipped with
-# one line. One ctest entry per TestCase class, named report.<Class>.
+# one line. One ctest entry per TestCase class, named report.<Class> (every class of the file).
 # They run no compiled code, so the sanitizer builds leave them to the plain stage.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   return()
@@ -18,7 +18,7 @@ if(GIMBAL_NO_MATPLOTLIB)
   return()
 endif()
 
-foreach(group Report Compare)
+foreach(group Report Goals Plan Compare)
   add_test(NAME report.${group} COMMAND ${GIMBAL_REPORT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py ${group})
   set_tests_properties(report.${group} PROPERTIES LABELS report TIMEOUT 300
                        ENVIRONMENT "MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mplconfig")

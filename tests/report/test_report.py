@@ -323,7 +323,8 @@ class Goals(unittest.TestCase):
         row = goal_row(md, "euler_to_quat, 10^7")
         self.assertIn("| 0.930 (0.930–0.930) | 0.0% | ≥ 0.9 | memory-bound: `r3w4/nt`", row)
         self.assertTrue(row.endswith("| pass |"), row)
-        self.assertIn("**1 of 1 goals pass** (5 not measured in this run); every interval is within ±5%", md)
+        self.assertIn(f"**1 of 1 goals pass** ({len(report.GOALS) - 1} not measured in this run); every interval "
+                      "is within ±5%", md)
         self.assertIn("The machine was quiet: other processes took 0.1%", md)
 
     def test_compute_bound_kernel_is_judged_against_its_cores(self):
@@ -346,6 +347,46 @@ class Goals(unittest.TestCase):
         row = goal_row(md, "euler_to_quat, 10^7")
         self.assertIn("(marginal: the interval spans the bar)", row)
         self.assertIn("1 of them without an interval within ±5% of the median", md)
+
+    def test_two_memory_states_are_judged_apart(self):
+        # 26 rounds with the memory fast, then 16 with it at half speed (every ceiling feels it): the
+        # kernel reaches 0.8 of its ceiling in the fast state and 0.97 in the slow one. Pooled, the
+        # median would fall between; judged apart, each state's value is exact and the verdict is the
+        # state most repetitions met, the other given beside it.
+        states = [1.0] * 26 + [0.5] * 16
+        ceiling = 28e9
+        rows = rounds({"ceiling/r3w4/nt/threads:2/N:480000000": ceiling,
+                       "ceiling/r3w4/normal/threads:2/N:480000000": 0.7 * ceiling, QUAT_INCACHE: 5e9}, states)
+        rows[QUAT] = ([0.8e9 * f if f == 1.0 else 0.97e9 * f for f in states],
+                      [10.0 * r + 3 for r in range(len(states))])
+        md = self.report(rows)
+        row = goal_row(md, "euler_to_quat, 10^7")
+        self.assertIn("| 0.800 (0.800–0.800) | 0.0% |", row)
+        self.assertIn("judged in the fast memory state (26 repetitions); in the slow state 0.970 (0.970–0.970) (16)", row)
+        self.assertTrue(row.endswith("| **fail** |"), row)
+        self.assertIn("The memory changed speed during the run", md)
+        # Fewer than STATE_MIN_REPS in the slow state: judged in the fast one, the rest counted.
+        short = {name: (samples[:30], times[:30]) for name, (samples, times) in rows.items()}
+        row = goal_row(self.report(short), "euler_to_quat, 10^7")
+        self.assertIn("| 0.800 (0.800–0.800) |", row)
+        self.assertIn("4 in the slow state, too few to judge", row)
+        # One state (the 20% flips of STATES are below STATE_GAP): no split, no sentence.
+        md = self.report(quat_rows(28, 1.0e9, 0.93e9))
+        self.assertNotIn("memory state", goal_row(md, "euler_to_quat, 10^7"))
+        self.assertNotIn("The memory changed speed", md)
+
+    def test_a_ceiling_measured_elsewhere_is_no_pair(self):
+        # A ceiling of the same proportion (r6w8 is 3:4) measured once, far from the goal's block (the
+        # grid), in a fast moment: it is no pair for the block's repetitions, which keep their own.
+        rows = quat_rows(28, 1.0e9, 0.93e9)
+        rows["ceiling/r6w8/nt/threads:2/N:480000000"] = ([60e9], [500.0])
+        row = goal_row(self.report(rows), "euler_to_quat, 10^7")
+        self.assertIn("| 0.930 (0.930–0.930) |", row)
+        # Within the window it is the best ceiling of the proportion, and the limit.
+        rows["ceiling/r6w8/nt/threads:2/N:480000000"] = ([40e9 * f for f in STATES], [10.0 * r + 2.5 for r in range(11)])
+        row = goal_row(self.report(rows), "euler_to_quat, 10^7")
+        self.assertIn("| 0.651 (0.651–0.651) |", row)  # 0.93 G/s of 40 GB/s / 28 B
+        self.assertIn("memory-bound: `r6w8/nt` 40.0 GB/s", row)
 
     def test_a_busy_machine_gets_no_verdict(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -441,7 +482,7 @@ class Plan(unittest.TestCase):
             self.assertEqual(len(runs), 4, rows)  # one block a round, adjacent
             orders = [names[i:i + len(rows)] == rows for i in runs]
             self.assertEqual(orders, [True, False, True, False])  # A B C, C B A, ...
-        self.assertTrue(all(t == 0.1 for n, t in schedule[:3]))
+        self.assertTrue(all(t == plan.MODES["default"][3] for n, t in schedule[:3]))
 
     def test_default_grid(self):
         schedule, _ = self.plan(goal_repetitions=0, repetitions=2)
@@ -477,6 +518,67 @@ class Plan(unittest.TestCase):
         goal = next(g for g in plan.goal_table.GOALS if g["family"] == "matrix_to_euler" and g["threads"] == "all")
         self.assertEqual(plan.goal_rows(goal, index, "avx512", 2),
                          ["matrix_to_euler/float/avx512/threads:2/N:10000000", "ceiling/r9w3/nt/threads:2/N:480000000"])
+
+
+    def test_large_grid_rows_run_once_and_blocks_hold_every_ceiling_of_the_proportion(self):
+        index = plan.parse_names(NAMES + ["ceiling/r1w3/nt/threads:2/N:480000000/real_time",
+                                          "ceiling/r1w3/normal/threads:2/N:480000000/real_time"])
+        schedule, blocks = plan.plan(index, "avx512", 2, "default", goal_repetitions=0)
+        count = {}
+        for name, _ in schedule:
+            count[name] = count.get(name, 0) + 1
+        self.assertEqual(count["matrix/float/avx512/threads:1/N:32768"], 2)
+        self.assertEqual(count["matrix/float/avx512-stream/threads:2/N:10000000"], 1)
+        self.assertEqual(count["ceiling/r3w9/nt/threads:2/N:480000000"], 1)
+        # euler_to_matrix's goals divide by copy/nt, named; a goal of the family's shape (3:9) takes
+        # every ceiling of that proportion, r1w3 included.
+        goal = dict(next(g for g in plan.goal_table.GOALS if g["family"] == "matrix" and g["n"] == 10**7),
+                    versus=("limit",))
+        rows = plan.goal_rows(goal, index, "avx512", 2)
+        self.assertEqual(rows[1:-1], ["ceiling/r1w3/normal/threads:2/N:480000000", "ceiling/r1w3/nt/threads:2/N:480000000",
+                                      "ceiling/r3w9/normal/threads:2/N:480000000", "ceiling/r3w9/nt/threads:2/N:480000000"])
+
+    def test_top_up_runs_more_rounds_of_the_wide_goals_only(self):
+        index = plan.parse_names(NAMES)
+        _, blocks = plan.plan(index, "avx512", 2, "default")
+        wide_goal, wide_rows = next((g, r) for g, r in blocks if g["n"] == 10**7)
+        narrow_goal = next(g for g, _ in blocks if g["n"] != 10**7)
+        with tempfile.TemporaryDirectory() as tmp:
+            verdict = {"goals": [dict(what=wide_goal["what"], source="gimbal_bench", value=0.8, half_width=0.09),
+                                 dict(what=narrow_goal["what"], source="gimbal_bench", value=40, half_width=0.01)]}
+            verdict_path = write(tmp, "verdict.json", verdict)
+            # The first run: each repetition 0.1 s after the one before, the first of each row 1 s (setup).
+            benchmarks, t = [], 0.0
+            for k in range(3):
+                for name in wide_rows:
+                    t += 1.0 if k == 0 else 0.1
+                    benchmarks.append(dict(name=name, run_name=name, run_type="iteration", gimbal_t=t))
+            bench_path = write(tmp, "bench.json", {"benchmarks": benchmarks})
+            schedule, blocks, count = plan.top_up(index, "avx512", 2, verdict_path, bench_path, 12.05, 0.03)
+            # 3 s of setup, then 0.3 s a round: 30 rounds in 12 s.
+            self.assertEqual(count, 30)
+            self.assertEqual([g["what"] for g, _ in blocks], [wide_goal["what"]])
+            names = [n for n, _ in schedule]
+            self.assertEqual(names[:6], wide_rows + wide_rows[::-1])
+            self.assertEqual(len(names), 30 * len(wide_rows))
+            self.assertTrue(all(t == 0.03 for _, t in schedule))
+            # Nothing wide, or no two rounds in the budget: no top-up.
+            self.assertEqual(plan.top_up(index, "avx512", 2, verdict_path, bench_path, 3.4, 0.03)[0], [])
+            verdict["goals"][0]["half_width"] = 0.04
+            write(tmp, "verdict.json", verdict)
+            self.assertEqual(plan.top_up(index, "avx512", 2, verdict_path, bench_path, 12.0, 0.03)[:2], ([], []))
+
+    def test_a_top_up_run_is_appended_after_the_first(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            first = write(tmp, "bench.json", {"context": {"a": "1"}, "benchmarks": [
+                dict(name="x", run_type="iteration", gimbal_t=5.0), dict(name="y", run_type="iteration", gimbal_t=9.0)]})
+            second = write(tmp, "top-up.json", {"context": {"a": "2"}, "benchmarks": [
+                dict(name="x", run_type="iteration", gimbal_t=2.0)]})
+            report.append_run(first, second)
+            with open(first, encoding="utf-8") as f:
+                data = json.load(f)
+            self.assertEqual([b["gimbal_t"] for b in data["benchmarks"]], [5.0, 9.0, 12.0])
+            self.assertEqual(data["context"]["a"], "1")
 
 
 class Compare(unittest.TestCase):

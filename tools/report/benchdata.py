@@ -12,6 +12,7 @@ Python 3 standard library only.
 """
 from __future__ import annotations
 
+import bisect
 import json
 import math
 import random
@@ -296,10 +297,13 @@ def time_paired_ratios(num, num_times, den, den_times):
     return [num[i] / den[j] for i, j in sorted(pairs) if den[j]]
 
 
-def nearest_samples(base, others):
+def nearest_samples(base, others, window=None):
     """For each repetition of `base`, its sample and the sample of each row of `others` that ended
-    nearest in time: [(b, o1, o2, ...)], one tuple per repetition of `base`. Rows that did not record
-    their repetitions' times give one tuple of medians instead (no pairing, no interval)."""
+    nearest in time: [(b, o1, o2, ...)], one tuple per repetition of `base`. With `window` (seconds),
+    a row whose nearest repetition ended further away than that gives None in its place: a row
+    measured elsewhere in the run (another goal's block, the grid) met another state of the machine
+    and is no pair. Rows that did not record their repetitions' times give one tuple of medians
+    instead (no pairing, no interval)."""
     rows = [base] + list(others)
     if any(not r.samples for r in rows):
         return []
@@ -311,9 +315,86 @@ def nearest_samples(base, others):
         picked = [base.samples[i]]
         for r in others:
             j = min(range(len(r.samples)), key=lambda k: (abs(r.times[k] - t), k))
-            picked.append(r.samples[j])
+            picked.append(r.samples[j] if window is None or abs(r.times[j] - t) <= window else None)
         out.append(tuple(picked))
     return out
+
+
+# ---- the machine's memory speed states --------------------------------------------------------------
+
+STATE_WINDOW = 10.0  # seconds either side of a moment whose ceiling repetitions give its state
+STATE_GAP = 0.8  # two states when the slower one's ceilings run below 0.8 of the faster one's
+STATE_MIN_ROWS = 10  # ceiling rows with fewer timed repetitions (the grid's) do not give states
+
+
+class MemoryStates:
+    """When during the run the memory was in its fast or its slow state. This VM's memory changes
+    speed for minutes at a time (the non-temporal copy at 124 or 62 GB/s on two cores), and a kernel's
+    share of its ceiling is not the same in both (a compute-heavy kernel is memory-bound in one state
+    and compute-bound in the other): a median over repetitions from both states falls between two
+    values and its interval spans them. Every ceiling repetition, divided by its row's fastest
+    (95th percentile), says how fast the memory was when it ran; the median of those within
+    STATE_WINDOW seconds is the memory's speed at a moment, and a run whose moments fall into two
+    clusters (2-means on the logarithm, the slower centre below STATE_GAP of the faster) had two
+    states. `speed` is then the slow state's ceilings over the fast state's."""
+
+    def __init__(self, ceilings):
+        points = []
+        for r in ceilings:
+            if len(r.samples) < STATE_MIN_ROWS or len(r.times) != len(r.samples) or any(t is None for t in r.times):
+                continue
+            top = percentile(sorted(r.samples), 0.95)
+            if top:
+                points += [(t, s / top) for s, t in zip(r.samples, r.times)]
+        points.sort()
+        self.points = points
+        self.threshold = None  # a moment's speed below this is the slow state
+        self.speed = None
+        self.slow_seconds = self.seconds = 0.0
+        if len(points) < 2 * STATE_MIN_ROWS:
+            return
+        levels = [self.level(t) for t, _ in points]
+        logs = sorted(math.log(max(x, 1e-9)) for x in levels)
+        best = None  # 1-D 2-means: the split of the sorted values with the least squared error
+        prefix = [0.0]
+        squares = [0.0]
+        for x in logs:
+            prefix.append(prefix[-1] + x)
+            squares.append(squares[-1] + x * x)
+        n = len(logs)
+        for k in range(1, n):
+            lo_mean, hi_mean = prefix[k] / k, (prefix[n] - prefix[k]) / (n - k)
+            err = (squares[k] - k * lo_mean ** 2) + (squares[n] - squares[k] - (n - k) * hi_mean ** 2)
+            if best is None or err < best[0]:
+                best = (err, k, lo_mean, hi_mean)
+        _, k, lo_mean, hi_mean = best
+        if math.exp(lo_mean - hi_mean) < STATE_GAP:
+            self.threshold = math.exp((logs[k - 1] + logs[k]) / 2)
+            self.speed = math.exp(lo_mean - hi_mean)
+            times = [t for t, _ in points]
+            self.seconds = times[-1] - times[0]
+            for a, b, x in zip(times, times[1:], levels):  # each moment until the next
+                if x < self.threshold:
+                    self.slow_seconds += b - a
+
+    def level(self, t):
+        """The memory's speed at time t: the median ceiling repetition within STATE_WINDOW, over its
+        row's fastest."""
+        lo = bisect.bisect_left(self.points, (t - STATE_WINDOW, -math.inf))
+        hi = bisect.bisect_right(self.points, (t + STATE_WINDOW, math.inf))
+        near = [x for _, x in self.points[lo:hi]]
+        return median(near) if near else None
+
+    @property
+    def two(self):
+        return self.threshold is not None
+
+    def state(self, t):
+        """"fast" or "slow" at time t, or None when the run had one state (or t is unknown)."""
+        if not self.two or t is None:
+            return None
+        x = self.level(t)
+        return None if x is None else ("slow" if x < self.threshold else "fast")
 
 
 def median_with_interval(values):

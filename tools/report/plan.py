@@ -12,7 +12,7 @@ NAMES.txt is `gimbal_bench --benchmark_list_tests` (every benchmark of the full 
            active and scalar targets and the peers (every target for the families of EVERY_TARGET),
            at the large size the active target; memcpy, both streaming choices where they are
            documented (euler_to_matrix and rotate_packed, float), and the ceilings of the large rows'
-           shapes, each --repetitions times
+           shapes, each --repetitions times in cache and once at the large size
   full     the goals as above and every benchmark of the grid
   quick    a smoke run for CI: the goals and a few rows, two repetitions, short times (no verdict)
 With --filter, only the benchmarks matching REGEX run, and only the goals whose rows all match.
@@ -59,6 +59,10 @@ MODES = {
     "full": (5, 15, 0.2, 0.1),
     "quick": (2, 2, 0.01, 0.01),
 }
+# The default grid's rows at the large size (and the grid's ceilings) run once: their setup (making
+# 10^7 inputs, 1-10 s for a double family) is most of their cost, two samples give no interval worth
+# the name, and the goals' blocks are where the large rows are judged. In cache, twice.
+LARGE_GRID_REPETITIONS = {"default": 1}
 
 
 def parse_names(lines):
@@ -77,6 +81,22 @@ def parse_names(lines):
 def ceiling_rows(index, shape, threads):
     return sorted(name for (family, type_, _, t, _), name in index.items()
                   if family == "ceiling" and type_ == shape and t == threads)
+
+
+def same_proportion_rows(index, shape, threads):
+    """The ceilings of `shape`'s read:write proportion on `threads` (every shape and store kind): the
+    report takes the best of them as a kernel's memory term (report.py, Analysis.shape_ceilings), so
+    a goal's block runs them all, each repetition next to the kernel's."""
+    planes = bd.ceiling_planes(shape)
+    if not planes or sum(planes) == 0:
+        return ceiling_rows(index, shape, threads)
+    q = planes[0] / sum(planes)
+    out = []
+    for (family, type_, _, t, _), name in index.items():
+        other = bd.ceiling_planes(type_) if family == "ceiling" and t == threads else None
+        if other and sum(other) and abs(other[0] / sum(other) - q) < 1e-9:
+            out.append(name)
+    return sorted(out)
 
 
 def shape_of(family, type_):
@@ -100,7 +120,7 @@ def goal_rows(goal, index, active, cores):
         ceilings = [name for name in ceiling_rows(index, goal["versus"][1], threads)
                     if name.split("/")[2] == goal["versus"][2]]
     else:
-        ceilings = ceiling_rows(index, shape_of(family, type_), threads) or \
+        ceilings = same_proportion_rows(index, shape_of(family, type_), threads) or \
             [name for name in ceiling_rows(index, "copy", threads) if name.split("/")[2] == "nt"]
     if not ceilings:
         return None
@@ -182,9 +202,15 @@ def plan(index, active, cores, mode, pattern=None, repetitions=None, goal_repeti
     groups = {}
     for name in sorted(grid):
         groups.setdefault(group_key(name), []).append(name)
+    large_reps = LARGE_GRID_REPETITIONS.get(mode, grid_reps) if repetitions is None else grid_reps
+
+    def reps_of(key):
+        family, _, _, n = key
+        return large_reps if family == "ceiling" or n == goal_table.LARGE_N else grid_reps
+
     grid_order = []
-    for _ in range(grid_reps):
-        keys = sorted(groups)
+    for r in range(grid_reps):
+        keys = sorted(k for k in groups if r < reps_of(k))
         rng.shuffle(keys)
         for key in keys:
             grid_order += groups[key]
@@ -199,6 +225,63 @@ def plan(index, active, cores, mode, pattern=None, repetitions=None, goal_repeti
         begin, end = len(grid_order) * r // rounds, len(grid_order) * (r + 1) // rounds
         out += [(n, grid_time) for n in grid_order[begin:end]]
     return out, blocks
+
+
+def row_costs(path):
+    """{name: (seconds a repetition, seconds of its first)} of a run's JSON, from the end times
+    gimbal_bench records (each repetition's time is from the end of the one before it: its setup, its
+    iteration-count search and its timed iterations). The first repetition of a row in a process
+    makes its inputs, the later ones reuse them (bench/common.hpp, cached)."""
+    import json
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    spans = {}
+    before = 0.0
+    for b in data.get("benchmarks", []):
+        if b.get("run_type") != "iteration" or b.get("gimbal_t") is None:
+            continue
+        name = bd.SETTINGS.sub("", b.get("run_name", b["name"])).replace("/real_time", "")
+        spans.setdefault(name, []).append(max(b["gimbal_t"] - before, 0.0))
+        before = b["gimbal_t"]
+    return {name: (bd.median(v), max(v)) for name, v in spans.items()}
+
+
+def top_up(index, active, cores, verdict_path, bench_path, budget, goal_time, wide=0.05, seed=2):
+    """The schedule of a second, shorter measurement: more rounds of the blocks of the goals whose
+    interval in VERDICT (report.py's verdict.json of the first) is wider than +-`wide` of the median,
+    as many as fit in `budget` seconds by the first run's costs (a new process makes each row's
+    inputs again: that is counted once). Rounds alternate and shuffle as plan() does. Returns
+    (schedule, blocks, rounds)."""
+    import json
+    with open(verdict_path, encoding="utf-8") as f:
+        verdict = json.load(f)
+    wide_goals = {g["what"] for g in verdict.get("goals", [])
+                  if g.get("source") == "gimbal_bench" and g.get("value") is not None
+                  and (g.get("half_width") is None or g["half_width"] > wide)}
+    blocks = []
+    for goal in goal_table.GOALS:
+        if goal["what"] in wide_goals:
+            names = goal_rows(goal, index, active, cores)
+            if names:
+                blocks.append((goal, list(dict.fromkeys(names))))
+    if not blocks:
+        return [], [], 0
+    costs = row_costs(bench_path)
+    typical = bd.median([c for c, _ in costs.values()]) or 0.1
+    names = {n for _, block in blocks for n in block}
+    setup = sum(costs.get(n, (typical, typical))[1] for n in names)
+    per_round = sum(costs.get(n, (typical, typical))[0] for _, block in blocks for n in block)
+    rounds = int((budget - setup) // per_round) if per_round > 0 else 0
+    if rounds < 2:
+        return [], blocks, 0
+    rng = random.Random(seed)
+    out = []
+    for r in range(rounds):
+        order = list(blocks)
+        rng.shuffle(order)
+        for _, block in order:
+            out += [(n, goal_time) for n in (block if r % 2 == 0 else reversed(block))]
+    return out, blocks, rounds
 
 
 def iteration_seconds(path):
@@ -252,9 +335,28 @@ def main(argv=None):
     parser.add_argument("--goal-min-time", type=float)
     parser.add_argument("--estimate-from", metavar="BENCH.json",
                         help="an earlier run: print the schedule's expected time on an idle machine to stderr")
+    parser.add_argument("--top-up", nargs=2, metavar=("VERDICT.json", "BENCH.json"),
+                        help="instead: more rounds of the goals whose interval in VERDICT.json (report.py's, of "
+                             "the run BENCH.json) is wider than +-5%%, within --budget seconds")
+    parser.add_argument("--budget", type=float, default=60.0, help="seconds the --top-up schedule may take")
     args = parser.parse_args(argv)
     with open(args.names, encoding="utf-8") as f:
         index = parse_names(f)
+    if args.top_up:
+        goal_time = args.goal_min_time if args.goal_min_time is not None else MODES[args.mode][3]
+        schedule, blocks, rounds = top_up(index, args.active, args.cores, *args.top_up, args.budget, goal_time)
+        with open(args.out, "w", encoding="utf-8") as f:
+            f.write(f"# tools/report/plan.py --top-up: {rounds} more rounds of {len(blocks)} goals "
+                    f"({len(schedule)} repetitions, within {args.budget:.0f} s)\n")
+            for name, seconds in schedule:
+                f.write(f"{name} {seconds:g}\n")
+        if not blocks:
+            print("plan: --top-up: every goal's interval is within +-5% of its median", file=sys.stderr)
+        elif not schedule:
+            print(f"plan: --top-up: {len(blocks)} goals wider than +-5%, but not two rounds of them in "
+                  f"{args.budget:.0f} s", file=sys.stderr)
+        print(len(schedule))
+        return 0
     try:
         schedule, blocks = plan(index, args.active, args.cores, args.mode, args.filter, args.repetitions,
                                 args.goal_repetitions, args.min_time, args.goal_min_time)

@@ -102,6 +102,7 @@ class Analysis:
         self.active = context.get("gimbal_active_target", "")
         self.min_bytes = float(context.get("gimbal_ceiling_min_bytes") or 200e6)
         self.ceiling_errors = []  # (row, fraction, ceiling)
+        self.states = bd.MemoryStates(self.ceilings)
         self._fraction_cache = {}
 
     def threads_of(self, spec):
@@ -303,6 +304,8 @@ class Judged:
         self.limit = ""  # what the value was divided by
         self.bound = ""  # "memory" or "compute" for the limit goals
         self.verdict = "not measured"
+        self.state = None  # the memory state judged, when the run had two (by_state)
+        self.states = []
 
     @property
     def half_width(self):
@@ -315,20 +318,56 @@ class Judged:
         return self.verdict.startswith("pass")
 
 
+PAIR_WINDOW = 5.0  # seconds: a limit's term measured further from the repetition is not its pair
+STATE_MIN_REPS = 12  # repetitions a memory state needs for a goal to be judged in it
+
+
 def limit_of(a, kernel, ceilings, incache):
     """Per repetition of `kernel` (items/s), the kernel over its limit min(best of `ceilings` (bytes/s)
     / bytes per item, cores x `incache` (items/s, one core)), each term taken from the repetition
-    nearest in time; returns (ratios, memory terms, compute terms)."""
+    nearest in time and within PAIR_WINDOW (the goal's block: a ceiling of the same proportion
+    measured elsewhere in the run is left out of that repetition's best; when no term is that near,
+    as in files from before the blocks, the nearest stands); returns (ratios, memory, compute)."""
     bpi = kernel.bytes_per_item
     others = list(ceilings) + ([incache] if incache else [])
+    near = bd.nearest_samples(kernel, others, PAIR_WINDOW)
+    nearest = bd.nearest_samples(kernel, others)
     ratios, memory, compute = [], [], []
-    for t in bd.nearest_samples(kernel, others):
-        mem = max(c / bpi for c in t[1:1 + len(ceilings)])
-        comp = a.all_cores * t[-1] if incache else float("inf")
+    for t, fallback in zip(near, nearest):
+        terms = [c for c in t[1:1 + len(ceilings)] if c is not None] or list(fallback[1:1 + len(ceilings)])
+        mem = max(c / bpi for c in terms)
+        comp = a.all_cores * (t[-1] if t[-1] is not None else fallback[-1]) if incache else float("inf")
         memory.append(mem)
         compute.append(comp)
         ratios.append(t[0] / min(mem, comp) if min(mem, comp) > 0 else None)
     return ratios, memory, compute
+
+
+def by_state(a, kernel, ratios, memory, compute):
+    """The repetitions to judge a limit goal on: (state, ratios, memory, compute, others) where state is
+    None when the run had one memory state (all repetitions), else the state judged, and others
+    [(state, value, interval, count, judged)] describes every state the goal's repetitions met. The
+    state with more of the goal's repetitions gives the verdict (the narrower interval: a median
+    over both states' repetitions falls between their two values); the other is judged beside it
+    when it has STATE_MIN_REPS, and its count is said otherwise."""
+    if not a.states.two or len(kernel.times) != len(ratios):
+        return None, ratios, memory, compute, []
+    split = {}
+    for i, t in enumerate(kernel.times):
+        split.setdefault(a.states.state(t), []).append(i)
+    if None in split or len(split) < 2:
+        return None, ratios, memory, compute, []
+    enough = {s: idx for s, idx in split.items() if len(idx) >= STATE_MIN_REPS}
+    if not enough:
+        return None, ratios, memory, compute, []
+    others = []
+    for s in ("fast", "slow"):
+        idx = split.get(s, [])
+        value, interval = bd.median_with_interval([ratios[i] for i in idx]) if s in enough else (None, None)
+        others.append((s, value, interval, len(idx), s in enough))
+    judged = max(others, key=lambda o: (o[3], o[0] == "fast"))
+    idx = split[judged[0]]
+    return (judged[0], [ratios[i] for i in idx], [memory[i] for i in idx], [compute[i] for i in idx], others)
 
 
 def limit_text(a, ceilings, incache, memory, compute, n_incache):
@@ -342,6 +381,20 @@ def limit_text(a, ceilings, incache, memory, compute, n_incache):
     if mem <= comp:
         return "memory", f"memory-bound: {mem_text} ({si(mem, '/s')}; compute {comp_text})"
     return "compute", f"compute-bound: {comp_text} ({si(comp, '/s')}; memory {mem_text} = {si(mem, '/s')})"
+
+
+def state_text(j):
+    """What the limit column says of the memory states a goal's repetitions met."""
+    parts = []
+    for s, value, interval, count, judged in j.states:
+        if s == j.state:
+            parts.insert(0, f"judged in the {s} memory state ({count} repetitions)")
+        elif judged:
+            below = " (**below the bar**)" if value is not None and value < j.goal["minimum"] else ""
+            parts.append(f"in the {s} state {with_interval(value, interval)}{below} ({count})")
+        elif count:
+            parts.append(f"{count} in the {s} state, too few to judge")
+    return "; ".join(parts)
 
 
 def judge(a, goal):
@@ -377,10 +430,13 @@ def judge(a, goal):
         if incache is not None and not incache.samples:
             incache = None
         ratios, memory, compute = limit_of(a, kernel, ceilings, incache)
+        j.state, ratios, memory, compute, j.states = by_state(a, kernel, ratios, memory, compute)
         j.value, j.interval = bd.median_with_interval(ratios)
         j.bound, j.limit = limit_text(a, ceilings, incache, memory, compute, incache_n(goal))
         if stand_in:
             j.limit += " (its shape was not measured: the copy ceiling stands in)"
+        if j.state:
+            j.limit += "; " + state_text(j)
     if j.value is None:
         return j
     if kind != "impl" and j.value > 1:
@@ -407,6 +463,15 @@ def quiet_state(a):
     return True, text + "."
 
 
+def states_sentence(a):
+    st = a.states
+    return (f"The memory changed speed during the run: in its slow state, {st.slow_seconds:.0f} s of "
+            f"{st.seconds:.0f}, the ceilings ran at {st.speed:.2f} of the fast state's. A kernel's share of its "
+            f"limit is not the same in both, so each goal is judged in the state most of its repetitions met, "
+            f"and its value in the other state (with at least {STATE_MIN_REPS} repetitions there) is given beside it "
+            "(docs/benchmarks.md, Memory states).")
+
+
 def verdict_section(a):
     """The first screen: whether the run may judge, the goals table, how many pass."""
     quiet, sentence = quiet_state(a)
@@ -425,6 +490,8 @@ def verdict_section(a):
                         "(more repetitions, or a quieter machine, would settle them).")
         out += [line, ""]
     out += [sentence, ""]
+    if a.states.two:
+        out += [states_sentence(a), ""]
     out += ["| goal | measured (95% interval) | ± | bar | limit | verdict |", "|---|---:|---:|---:|---|---|"]
     for j in judged:
         width = "–" if j.half_width is None else f"{j.half_width:.1%}"
@@ -688,6 +755,27 @@ def set_context(path, pairs):
     os.replace(tmp, path)
 
 
+def append_run(path, extra_path, gap=1.0):
+    """Appends the repetitions of a second gimbal_bench run (bench-report's top-up) to the JSON at
+    `path`, its end times moved past the first run's (plus `gap` seconds), so that pairing by time
+    stays within each run and the memory states see one timeline."""
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    with open(extra_path, encoding="utf-8") as f:
+        extra = json.load(f)
+    ends = [b["gimbal_t"] for b in data.get("benchmarks", []) if b.get("gimbal_t") is not None]
+    offset = (max(ends) if ends else 0.0) + gap
+    for b in extra.get("benchmarks", []):
+        if b.get("gimbal_t") is not None:
+            b["gimbal_t"] += offset
+        data.setdefault("benchmarks", []).append(b)
+    data.setdefault("context", {})["gimbal_top_up_offset"] = f"{offset:.3f}"
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(data, f, indent=2)
+    os.replace(tmp, path)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("json", help="gimbal_bench --benchmark_out=... --benchmark_out_format=json")
@@ -698,8 +786,15 @@ def main(argv=None):
     parser.add_argument("--out", required=True, help="folder for report.md and plots/")
     parser.add_argument("--command", help="the command line to quote in the report")
     parser.add_argument("--set-context", action="append", default=[], metavar="KEY=VALUE")
+    parser.add_argument("--append", metavar="RUN.json",
+                        help="first append a second gimbal_bench run's repetitions to JSON (tools/bench-report's "
+                             "top-up), its times after the first run's")
     parser.add_argument("--no-plots", action="store_true")
+    parser.add_argument("--verdict-only", action="store_true",
+                        help="write only OUT/verdict.json (the goals; tools/bench-report's top-up reads it)")
     args = parser.parse_args(argv)
+    if args.append:
+        append_run(args.json, args.append)
     if args.set_context:
         set_context(args.json, args.set_context)
     context, rows = bd.load(args.json)
@@ -709,6 +804,9 @@ def main(argv=None):
         print(f"report.py: no gimbal benchmarks in {args.json}", file=sys.stderr)
         return 1
     os.makedirs(args.out, exist_ok=True)
+    if args.verdict_only:
+        write_verdict(Analysis(context, rows), os.path.join(args.out, "verdict.json"))
+        return 0
     plots, note = [], None
     if not args.no_plots:
         try:
