@@ -554,8 +554,8 @@ class Plan(unittest.TestCase):
                     t += 1.0 if k == 0 else 0.1
                     benchmarks.append(dict(name=name, run_name=name, run_type="iteration", gimbal_t=t))
             bench_path = write(tmp, "bench.json", {"benchmarks": benchmarks})
-            schedule, blocks, count = plan.top_up(index, "avx512", 2, verdict_path, bench_path, 12.05, 0.03)
-            # 3 s of setup, then 0.3 s a round: 30 rounds in 12 s.
+            schedule, blocks, count = plan.top_up(index, "avx512", 2, verdict_path, bench_path, 12.05 + plan.PROCESS_START, 0.03)
+            # The process's start and 3 s of setup, then 0.3 s a round: 30 rounds in 12 s more.
             self.assertEqual(count, 30)
             self.assertEqual([g["what"] for g, _ in blocks], [wide_goal["what"]])
             names = [n for n, _ in schedule]
@@ -563,7 +563,7 @@ class Plan(unittest.TestCase):
             self.assertEqual(len(names), 30 * len(wide_rows))
             self.assertTrue(all(t == 0.03 for _, t in schedule))
             # Nothing wide, or no two rounds in the budget: no top-up.
-            self.assertEqual(plan.top_up(index, "avx512", 2, verdict_path, bench_path, 3.4, 0.03)[0], [])
+            self.assertEqual(plan.top_up(index, "avx512", 2, verdict_path, bench_path, 3.5 + plan.PROCESS_START, 0.03)[0], [])
             verdict["goals"][0]["half_width"] = 0.04
             write(tmp, "verdict.json", verdict)
             self.assertEqual(plan.top_up(index, "avx512", 2, verdict_path, bench_path, 12.0, 0.03)[:2], ([], []))

@@ -52,10 +52,11 @@ EVERY_TARGET = {"matrix", "matrix_to_euler", "euler_to_quat", "quat_to_matrix", 
 # back to back, sometimes meet different states; the median over the repetitions is what settles
 # that, and its interval narrows with their number. A repetition costs about twice its minimum
 # time (Google Benchmark's search for the iteration count), so 60 of 0.03 s cost less than the
-# 20 of 0.1 s they replace (0.057 s against 0.206 s a repetition in cache, 0.08 against 0.24 at
-# 10^7, measured in one default run).
+# 20 of 0.1 s they replaced (0.057 s against 0.206 s a repetition in cache, 0.08 against 0.24 at
+# 10^7, measured in one default run). 50 leave room for the top-up (tools/bench-report), which
+# gives more rounds to the goals that need them.
 MODES = {
-    "default": (2, 60, 0.03, 0.03),
+    "default": (2, 50, 0.03, 0.03),
     "full": (5, 15, 0.2, 0.1),
     "quick": (2, 2, 0.01, 0.01),
 }
@@ -246,6 +247,9 @@ def row_costs(path):
     return {name: (bd.median(v), max(v)) for name, v in spans.items()}
 
 
+PROCESS_START = 2.0  # seconds from starting gimbal_bench to its first repetition (measured: 1-2)
+
+
 def top_up(index, active, cores, verdict_path, bench_path, budget, goal_time, wide=0.05, seed=2):
     """The schedule of a second, shorter measurement: more rounds of the blocks of the goals whose
     interval in VERDICT (report.py's verdict.json of the first) is wider than +-`wide` of the median,
@@ -269,7 +273,7 @@ def top_up(index, active, cores, verdict_path, bench_path, budget, goal_time, wi
     costs = row_costs(bench_path)
     typical = bd.median([c for c, _ in costs.values()]) or 0.1
     names = {n for _, block in blocks for n in block}
-    setup = sum(costs.get(n, (typical, typical))[1] for n in names)
+    setup = PROCESS_START + sum(costs.get(n, (typical, typical))[1] for n in names)
     per_round = sum(costs.get(n, (typical, typical))[0] for _, block in blocks for n in block)
     rounds = int((budget - setup) // per_round) if per_round > 0 else 0
     if rounds < 2:
@@ -346,7 +350,8 @@ def main(argv=None):
         goal_time = args.goal_min_time if args.goal_min_time is not None else MODES[args.mode][3]
         schedule, blocks, rounds = top_up(index, args.active, args.cores, *args.top_up, args.budget, goal_time)
         with open(args.out, "w", encoding="utf-8") as f:
-            f.write(f"# tools/report/plan.py --top-up: {rounds} more rounds of {len(blocks)} goals "
+            f.write(f"# tools/report/plan.py --top-up: {rounds} more rounds of {len(blocks)} "
+                    f"goal{'s' if len(blocks) != 1 else ''} "
                     f"({len(schedule)} repetitions, within {args.budget:.0f} s)\n")
             for name, seconds in schedule:
                 f.write(f"{name} {seconds:g}\n")
