@@ -476,9 +476,15 @@ class Plan(unittest.TestCase):
         self.assertEqual(by_what["euler_to_matrix in cache (N = 32768 float32768"],
                          ["matrix/float/avx512/threads:1/N:32768", "matrix/float/naive/threads:1/N:32768"])
         self.assertEqual(len(blocks), 2)
-        for _, rows in blocks:
-            runs = [i for i in range(len(names) - len(rows) + 1)
-                    if names[i:i + len(rows)] in (rows, rows[::-1])]
+        taken = set()  # positions of the runs found, longest blocks first and left to right: a block's
+        # rows can also occur across its boundary with a neighbour (another block, the grid's rows)
+        for _, rows in sorted(blocks, key=lambda b: -len(b[1])):
+            runs = []
+            for i in range(len(names) - len(rows) + 1):
+                span = set(range(i, i + len(rows)))
+                if names[i:i + len(rows)] in (rows, rows[::-1]) and not taken & span:
+                    runs.append(i)
+                    taken |= span
             self.assertEqual(len(runs), 4, rows)  # one block a round, adjacent
             orders = [names[i:i + len(rows)] == rows for i in runs]
             self.assertEqual(orders, [True, False, True, False])  # A B C, C B A, ...
@@ -510,7 +516,12 @@ class Plan(unittest.TestCase):
         self.assertEqual([g["n"] for g, _ in blocks], [32768])
         self.assertTrue(all("threads:1/N:32768" in n for n, _ in schedule))
         schedule, _ = self.plan("full", goal_repetitions=0, repetitions=1)
-        self.assertEqual(len(schedule), len(NAMES))
+        self.assertEqual({n for n, _ in schedule}, {n.replace("/real_time", "") for n in NAMES})
+        # The large groups run their ceilings with them (and the ceilings run by themselves too).
+        names = [n for n, _ in schedule]
+        i = names.index("matrix/float/avx512/threads:2/N:10000000")
+        self.assertIn("ceiling/r3w9/nt/threads:2/N:480000000", names[i:i + 6])
+        self.assertEqual(len(schedule), len(NAMES) + 2 * 2)  # r3w9 normal and nt in the two large groups at 2 threads
 
     def test_goal_with_the_shape_of_its_family(self):
         # matrix_to_euler's shape is 9:3 (r9w3 here); its kernel row is missing, so no block.

@@ -151,11 +151,26 @@ def default_grid(index, cores, active):
             picked.add(name)
             if large:
                 large_shapes.add((shape_of(family, type_), threads))
-    for shape, threads in large_shapes:
-        picked.update(ceiling_rows(index, shape, threads))
-    for threads in {t for _, t in large_shapes}:  # the machine block's read and copy ceilings
+    # The ceilings of the large rows' shapes run inside those rows' groups (plan(), with_ceilings);
+    # the machine block's read and copy ceilings also by themselves.
+    for threads in {t for _, t in large_shapes}:
         picked.update(ceiling_rows(index, "read", threads) + ceiling_rows(index, "copy", threads))
     return picked
+
+
+def with_ceilings(groups, index):
+    """Adds to each large group of kernel rows (N = LARGE_N) the ceilings the report divides them by
+    (every ceiling of the family's read:write proportion on that thread count; the non-temporal
+    copy where none is measured), so that each repetition of a kernel has its ceilings' next to it:
+    measured elsewhere in the run, a ceiling meets another state of the machine (one default run
+    with the grid's ceilings in their own groups reported 75 rows above their ceilings)."""
+    for key, names in groups.items():
+        family, type_, threads, n = key
+        if family == "ceiling" or n != goal_table.LARGE_N:
+            continue
+        extra = same_proportion_rows(index, shape_of(family, type_), threads) or \
+            [name for name in ceiling_rows(index, "copy", threads) if name.split("/")[2] == "nt"]
+        names += [c for c in extra if c not in names]
 
 
 def quick_grid(index, active):
@@ -203,6 +218,8 @@ def plan(index, active, cores, mode, pattern=None, repetitions=None, goal_repeti
     groups = {}
     for name in sorted(grid):
         groups.setdefault(group_key(name), []).append(name)
+    if mode != "quick" and selected is None:
+        with_ceilings(groups, index)
     large_reps = LARGE_GRID_REPETITIONS.get(mode, grid_reps) if repetitions is None else grid_reps
 
     def reps_of(key):
