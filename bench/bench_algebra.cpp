@@ -136,11 +136,10 @@ void row(std::string_view family, std::string_view impl, std::size_t threads, st
       state.SkipWithError(("differs from the reference by " + std::to_string(error)).c_str());
       return;
     }
-    for (auto _ : state) {
+    timed_loop(state, n * (sh.read + sh.written) * sizeof(T), [&] {
       call();
       benchmark::DoNotOptimize(output);
-      benchmark::ClobberMemory();
-    }
+    });
     set_rates(state, n, sh.read * sizeof(T), sh.written * sizeof(T));
   });
 }

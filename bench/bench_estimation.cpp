@@ -117,10 +117,7 @@ void run_row(benchmark::State& state, std::size_t n, std::size_t read_bytes, std
     state.SkipWithError(message);
     return;
   }
-  for (auto _ : state) {
-    call();
-    benchmark::ClobberMemory();
-  }
+  timed_loop(state, n * (read_bytes + written_bytes), call);
   set_rates(state, n, read_bytes, written_bytes);
 }
 

@@ -55,11 +55,10 @@ void run_matrix(benchmark::State& state, std::size_t n, const Call& call, bool p
     state.SkipWithError(("differs from the reference by " + std::to_string(error)).c_str());
     return;
   }
-  for (auto _ : state) {
+  timed_loop(state, n * 12 * sizeof(T), [&] {
     call(angles, planes);
     benchmark::DoNotOptimize(planes[0].data());
-    benchmark::ClobberMemory();
-  }
+  });
   set_rates(state, n, 3 * sizeof(T), 9 * sizeof(T));
 }
 

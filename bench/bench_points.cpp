@@ -65,11 +65,10 @@ template <class Call>
 void timed(benchmark::State& state, std::size_t n, std::size_t read_bytes, std::size_t write_bytes, float* probe,
            const Call& call) {
   call();  // warm-up: arenas, page faults, dispatch
-  for (auto _ : state) {
+  timed_loop(state, n * (read_bytes + write_bytes), [&] {
     call();
     benchmark::DoNotOptimize(probe);
-    benchmark::ClobberMemory();
-  }
+  });
   set_rates(state, n, read_bytes, write_bytes);
 }
 

@@ -80,11 +80,10 @@ void run_row(benchmark::State& state, std::size_t n, std::size_t read_bytes, std
     state.SkipWithError(("differs from the reference by " + std::to_string(error)).c_str());
     return;
   }
-  for (auto _ : state) {
+  timed_loop(state, n * (read_bytes + written_bytes), [&] {
     call();
     benchmark::DoNotOptimize(output);
-    benchmark::ClobberMemory();
-  }
+  });
   set_rates(state, n, read_bytes, written_bytes);
 }
 

@@ -340,6 +340,9 @@ void set_rates(benchmark::State& state, std::size_t items_per_iteration, std::si
   state.SetBytesProcessed(items * static_cast<std::int64_t>(bytes_per_item));
   state.counters["N"] = static_cast<double>(items_per_iteration);
   state.counters["bytes_per_item"] = static_cast<double>(bytes_per_item);
+  const auto best = state.counters.find("gimbal_best_s");
+  if (best != state.counters.end() && best->second.value > 0)
+    state.counters["gimbal_best_items_per_second"] = static_cast<double>(items_per_iteration) / best->second.value;
 }
 
 void set_rates(benchmark::State& state, std::size_t items_per_iteration, std::size_t read_bytes_per_item,
@@ -383,11 +386,10 @@ void memcpy_roofline(benchmark::State& state, std::size_t items, std::size_t byt
               [&](std::size_t begin, std::size_t end) { std::memcpy(to + begin, from + begin, end - begin); });
   };
   copy();
-  for (auto _ : state) {
+  timed_loop(state, items * bytes_per_item, [&] {
     copy();
     benchmark::DoNotOptimize(to);
-    benchmark::ClobberMemory();
-  }
+  });
   set_rates(state, items, bytes_per_item);
 }
 
@@ -460,20 +462,22 @@ void ceiling(benchmark::State& state, std::size_t read, std::size_t written, boo
     });
   };
   call();
-  for (auto _ : state) {
+  const std::size_t bytes = 4 * planes * length;
+  timed_loop(state, bytes, [&] {
     call();
     benchmark::DoNotOptimize(sink);
-    benchmark::ClobberMemory();
-  }
+  });
   // Items are bytes: items/s = bytes/s of explicit traffic (the read-for-ownership of normal
   // stores is not counted, as in STREAM).
-  const std::size_t bytes = 4 * planes * length;
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(bytes));
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(bytes));
   state.counters["N"] = static_cast<double>(bytes);
   state.counters["bytes_per_item"] = 1;
   state.counters["read_planes"] = static_cast<double>(read);
   state.counters["write_planes"] = static_cast<double>(written);
+  const auto best = state.counters.find("gimbal_best_s");
+  if (best != state.counters.end() && best->second.value > 0)
+    state.counters["gimbal_best_items_per_second"] = static_cast<double>(bytes) / best->second.value;
 }
 
 }  // namespace

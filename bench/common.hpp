@@ -44,6 +44,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -109,6 +110,37 @@ constexpr const char* type_name() noexcept {
 
 // exec for a gimbal call on `threads` threads (all_cores() -> 0, the default) and a target.
 gimbal::exec exec_for(std::size_t threads, gimbal::simd_target target = gimbal::simd_target::automatic);
+
+// ---- the timed loop ---------------------------------------------------------------------------
+
+// Calls of at least this much traffic (read + written bytes) are each timed as well: far beyond the
+// caches, a millisecond or more, where two reads of the steady clock (about 40 ns) are nothing.
+constexpr std::size_t per_call_min_bytes = std::size_t{1} << 24;
+
+// Every row's timed loop: Google Benchmark's, and for calls of at least per_call_min_bytes of
+// `traffic` each call's own wall time, the fastest of which goes to the counter "gimbal_best_s"
+// (set_rates turns it into "gimbal_best_items_per_second"). This VM's memory slows for fractions of
+// a second: such a dip slows some calls of a repetition, and its mean, but seldom its fastest
+// call, so the report divides a large kernel's fastest call by its ceiling's (as STREAM reports
+// the best of its trials). `call` is one call with its DoNotOptimize; the loop clobbers memory.
+template <class Call>
+void timed_loop(benchmark::State& state, std::size_t traffic, const Call& call) {
+  if (traffic < per_call_min_bytes) {
+    for (auto _ : state) {
+      call();
+      benchmark::ClobberMemory();
+    }
+    return;
+  }
+  double best = 1e300;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    call();
+    benchmark::ClobberMemory();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  state.counters["gimbal_best_s"] = best;
+}
 
 // ---- counters ---------------------------------------------------------------------------------
 

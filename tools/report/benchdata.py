@@ -118,6 +118,7 @@ class Row:
     name: str = ""
     samples: list = field(default_factory=list)  # items/s of each repetition
     times: list = field(default_factory=list)  # when each repetition ended (s, gimbal_t), None if not recorded
+    best: list = field(default_factory=list)  # items/s of each repetition's fastest call, None if not timed
     bytes_per_item: float | None = None
     read_bytes: float | None = None  # per item, when the benchmark says
     write_bytes: float | None = None
@@ -128,6 +129,15 @@ class Row:
     @property
     def key(self):
         return (self.family, self.type, self.impl, self.threads, self.n)
+
+    def fastest_calls(self):
+        """This row with each repetition's fastest call as its sample (gimbal_bench times each call
+        of at least 16 MiB of traffic: bench/common.hpp, timed_loop), or the row itself when some
+        repetition did not record one."""
+        if not self.best or len(self.best) != len(self.samples) or any(b is None for b in self.best):
+            return self
+        from dataclasses import replace
+        return replace(self, samples=list(self.best))
 
     @property
     def group(self):
@@ -221,6 +231,7 @@ def parse(data):
         elif b.get("items_per_second") is not None:
             row.samples.append(b["items_per_second"])
             row.times.append(b.get("gimbal_t"))
+            row.best.append(b.get("gimbal_best_items_per_second"))
     for key, value in medians.items():
         if not rows[key].samples:
             rows[key].samples = [value]

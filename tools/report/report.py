@@ -93,6 +93,11 @@ class Analysis:
 
     def __init__(self, context, rows):
         self.context = context
+        # A large row's repetition is its fastest call (Row.fastest_calls): its mean meets the
+        # memory's sub-second dips, which its kernel and its ceiling, run back to back, do not meet
+        # alike (in one run of the goals' blocks the intervals of quat_multiply and matrix_multiply
+        # at 10^7 were +-8.9% and +-9.3% of the means, +-4.0% and +-3.4% of the fastest calls).
+        rows = [r.fastest_calls() for r in rows]
         self.rows = [r for r in rows if r.family != "ceiling"]
         self.ceilings = [r for r in rows if r.family == "ceiling"]
         self.by_group = {}
@@ -702,9 +707,11 @@ def build(context, rows, command=None, plots=None, plot_note=None):
         out += ["## Headline\n", "The README's table (also written to headline.md beside this report):\n"] + headline + [""]
     reps = max((len(r.samples) for r in a.rows), default=0)
     out.append(f"Up to {reps} repetitions per benchmark, in the order tools/bench-report scheduled them (the pairs a "
-               "goal divides back to back); rates are medians; one-thread rows are timed in the calling thread's CPU "
-               "time, multi-thread rows in wall-clock time. Bytes are memory traffic, read + written, counted "
-               "explicitly. GB = 10^9 bytes.\n")
+               "goal divides back to back); rates are medians over the repetitions of each repetition's rate, which "
+               "for calls of 16 MiB of traffic or more (the large rows and the ceilings) is its fastest call's, as "
+               "STREAM reports its best trial; one-thread rows are timed in the calling thread's CPU time, "
+               "multi-thread rows and the fastest calls in wall-clock time. Bytes are memory traffic, read + "
+               "written, counted explicitly. GB = 10^9 bytes.\n")
     out += machine_block(a, command)
     summary = summary_section(a)  # computes the fractions (and the ceiling errors) used below
     full = all_section(a)
