@@ -261,7 +261,9 @@ def synthetic(rows, **context):
            "date": "2026-12-22T10:00:00+00:00", "gimbal_cpu_model": "Test CPU"}
     ctx.update(context)
     benchmarks = []
-    for name, (samples, times) in rows.items():
+    for name, row in rows.items():
+        samples, times = row[0], row[1]
+        best = row[2] if len(row) > 2 else [None] * len(samples)  # each repetition's fastest call
         m = benchdata.NAME.match(name)
         family, type_ = m["family"], m["type"]
         extra = {"bytes_per_item": 1}
@@ -271,9 +273,12 @@ def synthetic(rows, **context):
             extra = {"bytes_per_item": (read + written) * size, "read_bytes_per_item": read * size,
                      "write_bytes_per_item": written * size}
         run_name = name + ("/real_time" if int(m["threads"]) > 1 else "")
-        for k, (x, t) in enumerate(zip(samples, times)):
-            benchmarks.append(dict(name=run_name, run_name=run_name, run_type="iteration", repetition_index=k,
-                                   items_per_second=x, gimbal_t=t, **extra))
+        for k, (x, t, f) in enumerate(zip(samples, times, best)):
+            b = dict(name=run_name, run_name=run_name, run_type="iteration", repetition_index=k,
+                     items_per_second=x, gimbal_t=t, **extra)
+            if f is not None:
+                b["gimbal_best_items_per_second"] = f
+            benchmarks.append(b)
     return {"context": ctx, "benchmarks": benchmarks}
 
 
@@ -374,6 +379,21 @@ class Goals(unittest.TestCase):
         md = self.report(quat_rows(28, 1.0e9, 0.93e9))
         self.assertNotIn("memory state", goal_row(md, "euler_to_quat, 10^7"))
         self.assertNotIn("The memory changed speed", md)
+
+    def test_a_large_rows_repetition_is_its_fastest_call(self):
+        # Sub-second dips slow the means of six of the kernel's eleven repetitions and one of the
+        # ceiling's, not their fastest calls: judged on those, the goal is exact.
+        rows = quat_rows(28, 1.0e9, 0.93e9)
+        kernel_dips = {1: 0.5, 2: 0.6, 4: 0.7, 5: 0.6, 6: 0.8, 8: 0.5}
+        for name, dips in ((QUAT, kernel_dips), ("ceiling/r3w4/nt/threads:2/N:480000000", {7: 0.4})):
+            samples, times = rows[name]
+            rows[name] = ([x * dips.get(k, 1.0) for k, x in enumerate(samples)], times, list(samples))
+        row = goal_row(self.report(rows), "euler_to_quat, 10^7")
+        self.assertIn("| 0.930 (0.930–0.930) | 0.0% |", row)
+        # A row that did not time its calls keeps its means.
+        samples, times, _ = rows[QUAT]
+        rows[QUAT] = (samples, times)
+        self.assertNotIn("| 0.930 (0.930–0.930) |", goal_row(self.report(rows), "euler_to_quat, 10^7"))
 
     def test_a_ceiling_measured_elsewhere_is_no_pair(self):
         # A ceiling of the same proportion (r6w8 is 3:4) measured once, far from the goal's block (the
