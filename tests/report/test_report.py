@@ -585,6 +585,11 @@ class Plan(unittest.TestCase):
                     t += 1.0 if k == 0 else 0.1
                     benchmarks.append(dict(name=name, run_name=name, run_type="iteration", gimbal_t=t))
             bench_path = write(tmp, "bench.json", {"benchmarks": benchmarks})
+            # The same costs estimate a schedule: each row's first repetition at its costliest.
+            seconds, unknown = plan.estimate([(n, 0.03) for n in wide_rows] * 3 + [("new/row", 0.03)],
+                                             plan.row_costs(bench_path))
+            self.assertAlmostEqual(seconds, plan.PROCESS_START + len(wide_rows) * (1.0 + 2 * 0.1) + 0.1)
+            self.assertEqual(unknown, 1)
             schedule, blocks, count = plan.top_up(index, "avx512", 2, verdict_path, bench_path, 12.05 + plan.PROCESS_START, 0.03)
             # The process's start and 3 s of setup, then 0.3 s a round: 30 rounds in 12 s more.
             self.assertEqual(count, 30)

@@ -347,7 +347,8 @@ class MemoryStates:
     (95th percentile), says how fast the memory was when it ran; the median of those within
     STATE_WINDOW seconds is the memory's speed at a moment, and a run whose moments fall into two
     clusters (2-means on the logarithm, the slower centre below STATE_GAP of the faster) had two
-    states. `speed` is then the slow state's ceilings over the fast state's."""
+    states. `speed` is then the slow state's ceilings over the fast state's, and `main` the state
+    that held the memory longer."""
 
     def __init__(self, ceilings):
         points = []
@@ -362,6 +363,7 @@ class MemoryStates:
         self.threshold = None  # a moment's speed below this is the slow state
         self.speed = None
         self.slow_seconds = self.seconds = 0.0
+        self.main = None
         if len(points) < 2 * STATE_MIN_ROWS:
             return
         levels = [self.level(t) for t, _ in points]
@@ -387,6 +389,7 @@ class MemoryStates:
             for a, b, x in zip(times, times[1:], levels):  # each moment until the next
                 if x < self.threshold:
                     self.slow_seconds += b - a
+            self.main = "slow" if self.slow_seconds > self.seconds / 2 else "fast"
 
     def level(self, t):
         """The memory's speed at time t: the median ceiling repetition within STATE_WINDOW, over its

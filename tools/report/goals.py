@@ -17,6 +17,8 @@ A goal is one dict:
     incache_n the size whose one-core rate in cache gives the compute term (default INCACHE_N)
     source    the tool that measures the goal's rows when it is not gimbal_bench (e.g. "bench_python"
               for the Python package's script): tools/check's smoke run then does not require it
+    rounds    how many times the mode's goal repetitions this goal gets (default 1): a goal whose
+              repetitions scatter more needs more for the same interval
 
 The limit of a "ceiling" or "shape" goal is the roofline min(memory ceiling, cores x the kernel's
 own one-core rate in cache), both measured in the same run, back to back with the kernel: a
@@ -41,10 +43,14 @@ def python_family(case):
     return "python_" + "_".join(part for part in re.split(r"[^a-z0-9]+", case.lower()) if part)
 
 
+# rounds=2: rotate_packed's and rotate_each_by_quat's ratios to their ceilings scatter most of the
+# 10^7 goals (each repetition's kernel rate varied by +-13% in one default run while its ceiling's
+# held within 4%): with the default's 50 repetitions their intervals were +-3.2% to +-5.5% in four
+# quiet default runs, the others' within +-4.4%.
 GOALS = [
     dict(what="rotate_packed, 10^7 float points, all cores: bytes/s ÷ limit (non-temporal copy ceiling)",
          family="points_packed", type="float", threads="all", n=10_000_000, versus=("ceiling", "copy", "nt"),
-         minimum=0.9),
+         minimum=0.9, rounds=2),
     dict(what="euler_to_matrix, 10^7 float, all cores: bytes/s ÷ limit (non-temporal copy ceiling)",
          family="matrix", type="float", threads="all", n=10_000_000, versus=("ceiling", "copy", "nt"), minimum=0.8),
     dict(what="euler_to_matrix in cache (N = 32768 float, one core): × naive std::sin/std::cos loop",
@@ -75,7 +81,8 @@ GOALS = [
     dict(what="matrix_multiply, 10^7 float, all cores: bytes/s ÷ limit (best ceiling of its shape, 108 B: 72 read, 36 written)",
          family="matrix_multiply", type="float", threads="all", n=10_000_000, versus=("shape",), minimum=0.85),
     dict(what="rotate_each_by_quat, 10^7 float points, all cores: bytes/s ÷ limit (best ceiling of its shape, 40 B: 28 read, 12 written)",
-         family="rotate_each_by_quat", type="float", threads="all", n=10_000_000, versus=("shape",), minimum=0.85),
+         family="rotate_each_by_quat", type="float", threads="all", n=10_000_000, versus=("shape",), minimum=0.85,
+         rounds=2),
     # The Python package against scipy 1.10 (tools/report/bench_python.py, run by tools/bench-report
     # --python): wall time of the whole Python call, float64, both on the same arrays. Their rows are
     # python_CASE/double/gimbal|scipy/threads:CORES/N:n, CASE the script's case name in snake case.

@@ -232,14 +232,14 @@ def plan(index, active, cores, mode, pattern=None, repetitions=None, goal_repeti
         rng.shuffle(keys)
         for key in keys:
             grid_order += groups[key]
-    rounds = max(goal_reps if blocks else 0, 1 if grid_order else 0)
+    reps_of_goal = [goal_reps * goal.get("rounds", 1) for goal, _ in blocks]
+    rounds = max(max(reps_of_goal, default=0), 1 if grid_order else 0)
     out = []
     for r in range(rounds):
-        if r < goal_reps:
-            order = list(blocks)
-            rng.shuffle(order)
-            for _, names in order:
-                out += [(n, goal_time) for n in (names if r % 2 == 0 else reversed(names))]
+        order = [block for block, reps in zip(blocks, reps_of_goal) if r < reps]
+        rng.shuffle(order)
+        for _, names in order:
+            out += [(n, goal_time) for n in (names if r % 2 == 0 else reversed(names))]
         begin, end = len(grid_order) * r // rounds, len(grid_order) * (r + 1) // rounds
         out += [(n, grid_time) for n in grid_order[begin:end]]
     return out, blocks
@@ -305,41 +305,20 @@ def top_up(index, active, cores, verdict_path, bench_path, budget, goal_time, wi
     return out, blocks, rounds
 
 
-def iteration_seconds(path):
-    """{name: seconds per iteration} from an earlier run's JSON (CPU time: on an idle machine a
-    one-thread row's wall time, and the calling thread's share of a multi-thread row's). An earlier
-    run that did not finish (its JSON cut short) gives none."""
-    import json
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except (OSError, ValueError) as e:
-        print(f"plan: no estimate from {path}: {e}", file=sys.stderr)
-        return {}
-    unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
-    out = {}
-    for b in data.get("benchmarks", []):
-        if b.get("run_type") == "iteration" and "cpu_time" in b:
-            name = bd.SETTINGS.sub("", b.get("run_name", b["name"])).replace("/real_time", "")
-            out[name] = b["cpu_time"] * unit.get(b.get("time_unit", "ns"), 1e-9)
-    return out
-
-
-def estimate(schedule, seconds):
-    """Seconds the schedule takes on an idle machine, from each row's seconds per iteration: Google
-    Benchmark's search for the iteration count (x10 steps, then 1.4 x the minimum time) and the
-    body's own warm-up call; a row slower than its minimum time runs once after its warm-up. Rows
-    the earlier run did not have count as the median row. Returns (seconds, rows not known)."""
-    known = sorted(seconds.values())
-    typical = known[len(known) // 2] if known else 0.01
-    total, unknown = 0.0, 0
-    for name, min_time in schedule:
-        t = seconds.get(name)
-        if t is None:
-            unknown += 1
-            t = typical
-        total += 2 * t + 0.002 if t >= min_time else 1.55 * min_time + 3 * t + 0.002
-    return total, unknown
+def estimate(schedule, costs):
+    """Seconds the schedule takes on an idle machine by an earlier run's row_costs: each row's first
+    repetition in the process as that row's costliest (it makes the inputs), the later ones as its
+    median, rows the earlier run did not have as the median row. Returns (seconds, rows not known)."""
+    known = sorted(c for c, _ in costs.values())
+    typical = known[len(known) // 2] if known else 0.1
+    total, unknown, seen = PROCESS_START, set(), set()
+    for name, _ in schedule:
+        if name not in costs:
+            unknown.add(name)
+        median_cost, first = costs.get(name, (typical, typical))
+        total += median_cost if name in seen else first
+        seen.add(name)
+    return total, len(unknown)
 
 
 def main(argv=None):
@@ -394,10 +373,16 @@ def main(argv=None):
         for name, seconds in schedule:
             f.write(f"{name} {seconds:g}\n")
     if args.estimate_from and os.path.exists(args.estimate_from):
-        seconds, unknown = estimate(schedule, iteration_seconds(args.estimate_from))
-        length = f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} minutes"
-        print(f"plan: about {length} of benchmarks on an idle machine (from "
-              f"{args.estimate_from}{f'; {unknown} rows not in it' if unknown else ''})", file=sys.stderr)
+        try:
+            costs = row_costs(args.estimate_from)
+        except (OSError, ValueError) as e:  # an earlier run cut short
+            print(f"plan: no estimate from {args.estimate_from}: {e}", file=sys.stderr)
+            costs = None
+        if costs:
+            seconds, unknown = estimate(schedule, costs)
+            length = f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} minutes"
+            print(f"plan: about {length} of benchmarks on an idle machine (from "
+                  f"{args.estimate_from}{f'; {unknown} rows not in it' if unknown else ''})", file=sys.stderr)
     print(len(schedule))
     return 0
 

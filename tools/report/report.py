@@ -352,9 +352,11 @@ def by_state(a, kernel, ratios, memory, compute):
     """The repetitions to judge a limit goal on: (state, ratios, memory, compute, others) where state is
     None when the run had one memory state (all repetitions), else the state judged, and others
     [(state, value, interval, count, judged)] describes every state the goal's repetitions met. The
-    state with more of the goal's repetitions gives the verdict (the narrower interval: a median
-    over both states' repetitions falls between their two values); the other is judged beside it
-    when it has STATE_MIN_REPS, and its count is said otherwise."""
+    state that held the memory longer during the run gives every goal's verdict (one state for the
+    whole table: a median over both states' repetitions falls between their two values), unless
+    the goal has fewer than STATE_MIN_REPS repetitions there; the other state is judged beside it
+    when it has STATE_MIN_REPS, and its count is said otherwise. (Not the state with more of the
+    goal's repetitions: the top-up adds a goal's repetitions in whichever state it meets.)"""
     if not a.states.two or len(kernel.times) != len(ratios):
         return None, ratios, memory, compute, []
     split = {}
@@ -370,7 +372,7 @@ def by_state(a, kernel, ratios, memory, compute):
         idx = split.get(s, [])
         value, interval = bd.median_with_interval([ratios[i] for i in idx]) if s in enough else (None, None)
         others.append((s, value, interval, len(idx), s in enough))
-    judged = max(others, key=lambda o: (o[3], o[0] == "fast"))
+    judged = max((o for o in others if o[4]), key=lambda o: (o[0] == a.states.main, o[3]))
     idx = split[judged[0]]
     return (judged[0], [ratios[i] for i in idx], [memory[i] for i in idx], [compute[i] for i in idx], others)
 
@@ -472,9 +474,9 @@ def states_sentence(a):
     st = a.states
     return (f"The memory changed speed during the run: in its slow state, {st.slow_seconds:.0f} s of "
             f"{st.seconds:.0f}, the ceilings ran at {st.speed:.2f} of the fast state's. A kernel's share of its "
-            f"limit is not the same in both, so each goal is judged in the state most of its repetitions met, "
-            f"and its value in the other state (with at least {STATE_MIN_REPS} repetitions there) is given beside it "
-            "(docs/benchmarks.md, Memory states).")
+            f"limit is not the same in both, so each goal is judged in the {st.main} state, which held the memory "
+            f"longer (in the other if it has fewer than {STATE_MIN_REPS} repetitions there), and its value in the "
+            "other state, with at least as many, is given beside it (docs/benchmarks.md, Memory states).")
 
 
 def verdict_section(a):
