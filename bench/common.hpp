@@ -259,27 +259,31 @@ gimbal::soa_buffer<T, Planes>& cached_output(std::size_t n) {
 // A TBB arena of `threads` threads, made once per count and kept.
 tbb::task_arena& arena(std::size_t threads);
 
-// body(begin, end) over [0, n) split into `threads` contiguous, nearly equal pieces (boundaries on
-// multiples of 64 elements, so on cache lines for 64-byte aligned data), one per thread (static
-// partitioner). threads <= 1: body(0, n) on the calling thread.
+// body(begin, end) over [0, n) split into 16 * `threads` contiguous, nearly equal pieces
+// (boundaries on multiples of 64 elements, so on cache lines for 64-byte aligned data), run by the
+// arena's `threads` threads. threads <= 1: body(0, n) on the calling thread.
 template <class Body>
 void run_split(std::size_t threads, std::size_t n, const Body& body) {
   if (threads <= 1 || n < 64 * threads) {
     body(std::size_t{0}, n);
     return;
   }
+  // 16 pieces a thread, each taken by whichever thread is free: with one piece a thread
+  // (static_partitioner, as before), a worker that the hypervisor descheduled held its half of a
+  // call back, and the 2-thread non-temporal copy ceiling's fastest call per repetition fell to
+  // 45-56 GB/s in three runs of 30 where its median was 104-121 (66-78 with 16 pieces).
   const std::size_t lines = (n + 63) / 64;
+  const std::size_t count = threads * 16;
   arena(threads).execute([&] {
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, threads, 1),
+        tbb::blocked_range<std::size_t>(0, count, 1),
         [&](const tbb::blocked_range<std::size_t>& pieces) {
           for (std::size_t p = pieces.begin(); p != pieces.end(); ++p) {
-            const std::size_t begin = std::min(n, lines * p / threads * 64);
-            const std::size_t end = std::min(n, lines * (p + 1) / threads * 64);
+            const std::size_t begin = std::min(n, lines * p / count * 64);
+            const std::size_t end = std::min(n, lines * (p + 1) / count * 64);
             if (begin < end) body(begin, end);
           }
-        },
-        tbb::static_partitioner());
+        });
   });
 }
 

@@ -274,7 +274,7 @@ def ceilings_section(a):
     out = ["## Memory ceilings\n",
            "Plain loops that only move bytes (bench/ceilings_loop.inc, "
            f"{a.context.get('gimbal_ceiling_vector', '?')} vectors), run interleaved with the kernels in this run, "
-           "each thread over one contiguous range of every plane. Explicit bytes only: the read-for-ownership "
+           "in 16 contiguous pieces of every plane a thread, each taken by whichever thread is free. Explicit bytes only: the read-for-ownership "
            "that normal stores cause is not counted (as in STREAM), so normal-store ceilings read low for "
            "what the memory moved. Shapes: `read` one plane read, `write` one plane written, `copy` 1:1, "
            "`rRwW` R planes read and W written (the kernels' proportions). A kernel is divided by the best "
