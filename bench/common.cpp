@@ -334,15 +334,22 @@ gimbal::exec exec_for(std::size_t threads, gimbal::simd_target target) {
   return options;
 }
 
+namespace {
+// timed_loop's fastest call (counter gimbal_best_s) as items/s, when the loop timed its calls.
+void set_best_rate(benchmark::State& state, std::size_t items_per_iteration) {
+  const auto best = state.counters.find("gimbal_best_s");
+  if (best != state.counters.end() && best->second.value > 0)
+    state.counters["gimbal_best_items_per_second"] = static_cast<double>(items_per_iteration) / best->second.value;
+}
+}  // namespace
+
 void set_rates(benchmark::State& state, std::size_t items_per_iteration, std::size_t bytes_per_item) {
   const auto items = static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(items_per_iteration);
   state.SetItemsProcessed(items);
   state.SetBytesProcessed(items * static_cast<std::int64_t>(bytes_per_item));
   state.counters["N"] = static_cast<double>(items_per_iteration);
   state.counters["bytes_per_item"] = static_cast<double>(bytes_per_item);
-  const auto best = state.counters.find("gimbal_best_s");
-  if (best != state.counters.end() && best->second.value > 0)
-    state.counters["gimbal_best_items_per_second"] = static_cast<double>(items_per_iteration) / best->second.value;
+  set_best_rate(state, items_per_iteration);
 }
 
 void set_rates(benchmark::State& state, std::size_t items_per_iteration, std::size_t read_bytes_per_item,
@@ -475,9 +482,7 @@ void ceiling(benchmark::State& state, std::size_t read, std::size_t written, boo
   state.counters["bytes_per_item"] = 1;
   state.counters["read_planes"] = static_cast<double>(read);
   state.counters["write_planes"] = static_cast<double>(written);
-  const auto best = state.counters.find("gimbal_best_s");
-  if (best != state.counters.end() && best->second.value > 0)
-    state.counters["gimbal_best_items_per_second"] = static_cast<double>(bytes) / best->second.value;
+  set_best_rate(state, bytes);
 }
 
 }  // namespace

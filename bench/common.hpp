@@ -290,7 +290,7 @@ void run_split(std::size_t threads, std::size_t n, const Body& body) {
 // ---- memcpy and the ceilings ------------------------------------------------------------------
 
 // Benchmark body: memcpy of `items * bytes_per_item / 2` bytes (so `bytes_per_item` of traffic
-// per item, read + write), split with run_split over `threads` threads, each copying one contiguous
+// per item, read + write), split with run_split over `threads` threads, each memcpy one contiguous
 // piece (large copies let glibc use its non-temporal path, as the kernels stream). Rates as
 // set_rates(state, items, bytes_per_item), so items/s compare directly with the kernel's.
 void memcpy_roofline(benchmark::State& state, std::size_t items, std::size_t bytes_per_item, std::size_t threads);

@@ -17,7 +17,7 @@ import json
 import math
 import random
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 NAME = re.compile(r"^(?P<family>[^/]+)/(?P<type>[^/]+)/(?P<impl>[^/]+)/threads:(?P<threads>\d+)/N:(?P<n>\d+)")
 SHAPE = re.compile(r"^r(?P<r>\d+)w(?P<w>\d+)$")
@@ -136,7 +136,6 @@ class Row:
         repetition did not record one."""
         if not self.best or len(self.best) != len(self.samples) or any(b is None for b in self.best):
             return self
-        from dataclasses import replace
         return replace(self, samples=list(self.best))
 
     @property
@@ -336,6 +335,7 @@ def nearest_samples(base, others, window=None):
 STATE_WINDOW = 10.0  # seconds either side of a moment whose ceiling repetitions give its state
 STATE_GAP = 0.8  # two states when the slower one's ceilings run below 0.8 of the faster one's
 STATE_MIN_ROWS = 10  # ceiling rows with fewer timed repetitions (the grid's) do not give states
+STATE_MIN_POINTS = 20  # fewer ceiling repetitions in all: too few moments to tell two states apart
 
 
 class MemoryStates:
@@ -364,7 +364,7 @@ class MemoryStates:
         self.speed = None
         self.slow_seconds = self.seconds = 0.0
         self.main = None
-        if len(points) < 2 * STATE_MIN_ROWS:
+        if len(points) < STATE_MIN_POINTS:
             return
         levels = [self.level(t) for t, _ in points]
         logs = sorted(math.log(max(x, 1e-9)) for x in levels)
